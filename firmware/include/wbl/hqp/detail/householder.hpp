@@ -11,7 +11,12 @@ namespace wbl::hqp::detail {
 
 template <int MaxR, int MaxC>
 struct HouseholderQr {
-  Eigen::Matrix<double, MaxR, MaxC> m;  ///< input columns on entry, factors on exit
+  /// Input columns on entry, factors on exit. Entries outside the rows x cols in use are stale but always finite
+  /// (zero from construction, then earlier factors): the padded products below multiply them by exact zeros.
+  Eigen::Matrix<double, MaxR, MaxC> m = Eigen::Matrix<double, MaxR, MaxC>::Zero();
+  /// Reflector k as a full-length vector: zero above row k and from `rows` on, u(k, k) = 1. The same numbers as
+  /// m's sub-diagonal part, padded, so every reflection is one fixed-size (unrolled, vectorised) dot and axpy.
+  Eigen::Matrix<double, MaxR, MaxC> u = Eigen::Matrix<double, MaxR, MaxC>::Zero();
   std::array<double, MaxC> tau{};
   std::array<int, MaxC> perm{};  ///< factor column k holds input column perm[k]
   int rows = 0;
@@ -31,20 +36,21 @@ struct HouseholderQr {
     const double beta = alpha >= 0.0 ? -norm : norm;
     tau[static_cast<std::size_t>(k)] = (beta - alpha) / beta;
     const double inv = 1.0 / (alpha - beta);
-    for (int i = k + 1; i < rows; ++i) m.coeffRef(i, k) *= inv;
+    auto uk = u.col(k);
+    uk.setZero();
+    uk.coeffRef(k) = 1.0;
+    for (int i = k + 1; i < rows; ++i) {
+      m.coeffRef(i, k) *= inv;
+      uk.coeffRef(i) = m.coeff(i, k);
+    }
     m.coeffRef(k, k) = beta;
     return norm;
   }
 
-  /// Applies reflector k to column c of m (rows k..rows-1).
+  /// Applies reflector k to column c of m (only rows k..rows-1 change: u is zero elsewhere).
   void reflect_column(int k, int c) noexcept {
-    const double t = tau[static_cast<std::size_t>(k)];
-    if (t == 0.0) return;
-    double w = m.coeff(k, c);
-    for (int i = k + 1; i < rows; ++i) w += m.coeff(i, k) * m.coeff(i, c);
-    w *= t;
-    m.coeffRef(k, c) -= w;
-    for (int i = k + 1; i < rows; ++i) m.coeffRef(i, c) -= w * m.coeff(i, k);
+    auto col = m.col(c);
+    reflect(k, col);
   }
 
   /// Rank-revealing QR with column pivoting (largest remaining column norm first). Stops when the largest remaining
@@ -136,28 +142,10 @@ struct HouseholderQr {
   void reflect(int k, V& v) const noexcept {
     const double t = tau[static_cast<std::size_t>(k)];
     if (t == 0.0) return;
-    double w = v.coeff(k);
-    for (int i = k + 1; i < rows; ++i) w += m.coeff(i, k) * v.coeff(i);
-    w *= t;
-    v.coeffRef(k) -= w;
-    for (int i = k + 1; i < rows; ++i) v.coeffRef(i) -= w * m.coeff(i, k);
-  }
-
-  /// X <- X Q for the first `nrows` rows of X (X has `rows` used columns). Used to rotate a basis: the columns
-  /// rank..rows-1 of X Q then span the part of span(X) orthogonal to the factored columns.
-  template <typename Mat>
-  void apply_q_right(Mat& x, int nrows) const noexcept {
-    for (int k = 0; k < rank; ++k) {
-      const double t = tau[static_cast<std::size_t>(k)];
-      if (t == 0.0) continue;
-      for (int row = 0; row < nrows; ++row) {
-        double w = x.coeff(row, k);
-        for (int i = k + 1; i < rows; ++i) w += x.coeff(row, i) * m.coeff(i, k);
-        w *= t;
-        x.coeffRef(row, k) -= w;
-        for (int i = k + 1; i < rows; ++i) x.coeffRef(row, i) -= w * m.coeff(i, k);
-      }
-    }
+    static_assert(V::RowsAtCompileTime == MaxR, "reflect() works on full-length (MaxR) vectors");
+    const auto uk = u.col(k);
+    const double w = t * uk.dot(v);
+    v -= w * uk;
   }
 
   /// Solves R(0:n,0:n) y = c in place (upper triangular back substitution).

@@ -22,12 +22,10 @@
 namespace wbl::hqp {
 namespace detail {
 
+/// No NaN or Inf in m: x - x is 0 for every finite x and NaN otherwise (one vectorised pass, no branches per entry).
 template <typename M>
 [[nodiscard]] inline bool all_finite(const M& m) noexcept {
-  for (int j = 0; j < m.cols(); ++j)
-    for (int i = 0; i < m.rows(); ++i)
-      if (!std::isfinite(m.coeff(i, j))) return false;
-  return true;
+  return ((m.array() - m.array()) == 0.0).all();
 }
 
 [[nodiscard]] inline double dmax(double a, double b) noexcept { return a > b ? a : b; }  // no libm call
@@ -94,6 +92,7 @@ inline void project_task(State& s, const Eigen::Matrix<double, M, State::kN>* a)
       const int var = s.z_sel[static_cast<std::size_t>(j)];
       for (int i = 0; i < M; ++i) s.at.coeffRef(i, j) = a == nullptr ? (i == var ? 1.0 : 0.0) : a->coeff(i, var);
     }
+    for (int j = s.r; j < N; ++j) s.at.col(j).setZero();  // the fixed-size products below rely on it
     return;
   }
   for (int j = 0; j < s.r; ++j) {
@@ -109,20 +108,16 @@ inline void project_task(State& s, const Eigen::Matrix<double, M, State::kN>* a)
   }
 }
 
-/// resid = A x - b (a == nullptr: x - b).
+/// resid = A x - b (a == nullptr: x - b). Fixed-size Eigen expressions: vectorised, no temporaries.
 template <int M, typename State>
 inline void residual(State& s, const Eigen::Matrix<double, M, State::kN>* a,
                      const Eigen::Matrix<double, M, 1>& b) noexcept {
-  constexpr int N = State::kN;
-  for (int i = 0; i < M; ++i) {
-    double v = -b.coeff(i);
-    if (a == nullptr) {
-      v += s.x.coeff(i);
-    } else {
-      for (int k = 0; k < N; ++k) v += a->coeff(i, k) * s.x.coeff(k);
-    }
-    s.resid.coeffRef(i) = v;
+  if (a != nullptr) {
+    s.resid.template head<M>().noalias() = (*a) * s.x;
+  } else if constexpr (M == State::kN) {
+    s.resid.template head<M>() = s.x;
   }
+  s.resid.template head<M>() -= b;
 }
 
 /// Free coordinates P = null(Y_W) for the current working set (drops W rows that are dependent in Z: the accepted
@@ -350,12 +345,8 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
   project_task<M>(s, a);
   residual<M>(s, a, b);
   if (s.z_selection && s.r > M) {
-    for (int j = 0; j < M; ++j)
-      for (int i = j; i < M; ++i) {
-        double v = 0.0;
-        for (int k = 0; k < s.r; ++k) v += s.at.coeff(i, k) * s.at.coeff(j, k);
-        s.g0.coeffRef(i, j) = v;
-      }
+    s.g0.template topLeftCorner<M, M>().noalias() =
+        s.at.template topRows<M>().lazyProduct(s.at.template topRows<M>().transpose());  // columns >= r are zero
   }
 
   for (;;) {

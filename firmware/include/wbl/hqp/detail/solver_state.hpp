@@ -12,6 +12,8 @@ namespace wbl::hqp::detail {
 
 template <int N, int... Rows>
 struct SolverState {
+  // Every buffer starts zeroed: the padded fixed-size products in householder.hpp read (and multiply by zero) the
+  // entries beyond the part in use, so those must never be uninitialised memory.
   /// Largest row count of any level, including the N-row tie-break level.
   static constexpr int kN = N;
   static constexpr int kMaxRows = std::max({N, Rows...});
@@ -32,23 +34,23 @@ struct SolverState {
   /// Orthonormal basis Z (N x r) of the freedom left by the levels solved so far. While `z_selection` is true Z is
   /// the column selection of the unlocked variables (z_sel), which makes the first level cheap. Each level works in
   /// u-coordinates (x = x_start + Z u): At = A Z (M x r), working-set rows Y_W = rows of Z.
-  Eigen::Matrix<double, N, N> z;
+  Eigen::Matrix<double, N, N> z = Eigen::Matrix<double, N, N>::Zero();
   int r = 0;
   bool z_selection = true;
   std::array<int, N> z_sel{};
   std::array<int, N> u_of{};  ///< selection mode: u-index of each unlocked variable
 
-  Eigen::Matrix<double, kMaxRows, N> at;  ///< A Z (M x r)
-  Eigen::Matrix<double, kMaxRows, 1> resid;  ///< A x - b
-  Eigen::Matrix<double, N, N> pm;         ///< P = null(Y_W) (r x p), non-selection mode
+  Eigen::Matrix<double, kMaxRows, N> at = Eigen::Matrix<double, kMaxRows, N>::Zero();  ///< A Z (M x r)
+  Eigen::Matrix<double, kMaxRows, 1> resid = Eigen::Matrix<double, kMaxRows, 1>::Zero();  ///< A x - b
+  Eigen::Matrix<double, N, N> pm = Eigen::Matrix<double, N, N>::Zero();         ///< P = null(Y_W) (r x p), non-selection mode
   std::array<int, N> p_idx{};             ///< selection mode: u-indices of the free coordinates
   int p = 0;
-  Eigen::Matrix<double, kMaxRows, N> bm;  ///< B = At P (M x p)
-  Eigen::Matrix<double, kMaxRows, kMaxRows> gm;  ///< normal matrix (Cholesky in place)
-  Eigen::Matrix<double, kMaxRows, kMaxRows> g0;  ///< selection mode: At At' over all unlocked columns
-  Eigen::Matrix<double, kMaxRows, 1> tmp_m;
-  Eigen::Matrix<double, N, 1> sv;  ///< LS solution s (p)
-  Eigen::Matrix<double, N, 1> du;  ///< u-step (r) / scratch
+  Eigen::Matrix<double, kMaxRows, N> bm = Eigen::Matrix<double, kMaxRows, N>::Zero();  ///< B = At P (M x p)
+  Eigen::Matrix<double, kMaxRows, kMaxRows> gm = Eigen::Matrix<double, kMaxRows, kMaxRows>::Zero();  ///< normal matrix (Cholesky in place)
+  Eigen::Matrix<double, kMaxRows, kMaxRows> g0 = Eigen::Matrix<double, kMaxRows, kMaxRows>::Zero();  ///< selection mode: At At' over all unlocked columns
+  Eigen::Matrix<double, kMaxRows, 1> tmp_m = Eigen::Matrix<double, kMaxRows, 1>::Zero();
+  Eigen::Matrix<double, N, 1> sv = Eigen::Matrix<double, N, 1>::Zero();  ///< LS solution s (p)
+  Eigen::Matrix<double, N, 1> du = Eigen::Matrix<double, N, 1>::Zero();  ///< u-step (r) / scratch
   Vec step = Vec::Zero();          ///< x-step (N)
 
   HouseholderQr<N, N> wqr;                ///< QR of Y_W' (r x w), also Y_L'
