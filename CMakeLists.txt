@@ -11,6 +11,9 @@ set(WBL_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address or u
 # Test oracles are host-only libraries (ALGLIB, Orocos KDL) with no arm64 build here: test areas that need one return
 # early when this is OFF (preset aarch64; tools/ci/tiers/30-aarch64.sh).
 option(WBL_TEST_ORACLES "Build the tests that need oracle libraries (ALGLIB, Orocos KDL)" ON)
+# The CI tiers that exclude the `slow` label at run time (sanitize, aarch64) also skip building those tests, and the
+# ALGLIB comparison program: the native tier builds and runs all of them.
+option(WBL_SLOW_TESTS "Build the tests labelled slow (and wbl_hqp_vs_alglib)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

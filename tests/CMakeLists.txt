@@ -12,8 +12,14 @@ include(GoogleTest)
 # Builds one gtest executable linked with the malloc interposer (alloc_guard) and registers its tests with ctest.
 function(wbl_add_gtest name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if("slow" IN_LIST ARG_LABELS AND NOT WBL_SLOW_TESTS)
+    return()  # tier that never runs it (WBL_SLOW_TESTS=OFF): not built either
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE wbl::test_support GTest::gtest_main wbl::build_options ${ARG_LIBS})
+  if(CMAKE_CROSSCOMPILING_EMULATOR)
+    target_compile_definitions(${name} PRIVATE WBL_TEST_EMULATED=1)  # run under qemu: tests may shrink their sizes
+  endif()
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()

@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/QR>
+
 #if defined(WBL_HQP_BENCH_ALGLIB)
 #include "hqp_alglib.hpp"
 #endif
@@ -82,6 +84,24 @@ Timing time_set(const std::vector<WholeBodyHqpProblem>& set, int repeats, Solve&
     }
   }
   return t;
+}
+
+/// The machine yardstick of hqp.md §3.2 (`nullspace_qr`, 1.46 us median there): both levels solved with no bounds
+/// at all, level 1 by a QR of A0' and level 2 in its nullspace by a QR of A1 N. Not a valid answer when a bound is
+/// active; it times the unavoidable linear algebra, so ours / nullspace_qr compares machines of different speed.
+Eigen::Matrix<double, 10, 1> nullspace_qr(const WholeBodyHqpProblem& p) {
+  const auto& l0 = p.level<0>();
+  const auto& l1 = p.level<1>();
+  const Eigen::HouseholderQR<Eigen::Matrix<double, 10, 6>> qr0(l0.a.transpose());
+  const Eigen::Matrix<double, 10, 10> q = qr0.householderQ();
+  const Eigen::Matrix<double, 6, 1> y =
+      qr0.matrixQR().template topLeftCorner<6, 6>().template triangularView<Eigen::Upper>().transpose().solve(l0.b);
+  const Eigen::Matrix<double, 10, 1> x1 = q.template leftCols<6>() * y;
+  const Eigen::Matrix<double, 10, 4> nb = q.template rightCols<4>();
+  const Eigen::Matrix<double, 10, 4> an = l1.a * nb;
+  const Eigen::HouseholderQR<Eigen::Matrix<double, 10, 4>> qr1(an);
+  const Eigen::Matrix<double, 4, 1> z = qr1.solve(Eigen::Matrix<double, 10, 1>(l1.b - l1.a * x1));
+  return x1 + nb * z;
 }
 
 bool read_sequence(const std::string& path, std::vector<WholeBodyHqpProblem>& out) {
@@ -256,6 +276,16 @@ int main(int argc, char** argv) {
     (void)with_alglib;
 #endif
   };
+  {
+    // The yardstick (no bounds, see nullspace_qr) on the reachable cold set.
+    const auto& set = sets.front().second;
+    double sink = 0.0;
+    Timing tn = time_set(
+        set, repeats, [&](const WholeBodyHqpProblem& p, Timing&, bool) { sink += nullspace_qr(p)(0); }, false, [] {});
+    row(sets.front().first.c_str(), "nullspace_qr", "min-of-R", stats(tn.min_us));
+    notes.emplace_back("nullspace_qr: both levels, no bounds (hqp.md 3.2 yardstick: 1.46 us median there); sink " +
+                       std::to_string(sink != sink ? 0 : 1));
+  }
   for (const auto& [name, set] : sets) run(name, set, false);
   run("warm-traj", seq, true);
   run("warm-traj", seq, false);  // the same sequence solved cold, for the warm-start gain

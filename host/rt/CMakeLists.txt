@@ -37,7 +37,7 @@ endif()
 
 # wbl_hqp_vs_alglib — the project HQP vs the paper's ALGLIB QP-BLEIC on identical problems (for `wbl bench`). A
 # separate program: ALGLIB (GPL) is benchmark-only and never linked into `wbl` itself.
-if(WBL_TEST_ORACLES AND TARGET wbl_fw_hqp AND EXISTS ${PROJECT_SOURCE_DIR}/tests/hqp/hqp_alglib.hpp)
+if(WBL_TEST_ORACLES AND WBL_SLOW_TESTS AND TARGET wbl_fw_hqp AND EXISTS ${PROJECT_SOURCE_DIR}/tests/hqp/hqp_alglib.hpp)
   add_executable(wbl_hqp_vs_alglib bench/hqp_vs_alglib.cpp)
   target_include_directories(wbl_hqp_vs_alglib PRIVATE ${PROJECT_SOURCE_DIR}/tests/hqp)
   target_link_libraries(wbl_hqp_vs_alglib PRIVATE wbl::fw_hqp alglib wbl::build_options)

@@ -5,5 +5,7 @@ target_include_directories(hqp_solver_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 if(WBL_TEST_ORACLES)  # no arm64 ALGLIB for the cross build (tools/ci/tiers/30-aarch64.sh)
   wbl_add_gtest(hqp_alglib_test SOURCES hqp_alglib_test.cpp LIBS wbl::fw_hqp alglib LABELS slow TIMEOUT 400)
-  target_include_directories(hqp_alglib_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(TARGET hqp_alglib_test)  # not built with WBL_SLOW_TESTS=OFF
+    target_include_directories(hqp_alglib_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  endif()
 endif()

@@ -18,7 +18,13 @@ namespace {
 using namespace wbl::kmp;
 using namespace wbl::kmp::test;
 
+#if defined(WBL_TEST_EMULATED)
+// Under qemu-aarch64 the oracle's long double is software IEEE quad, emulated: at n = 360 each dense-oracle test took
+// 30-43 s there. 16 points (n = 144) keep every check the same at ~1/15 of the work; native runs keep 40.
+constexpr int kN = 16;
+#else
 constexpr int kN = 40;  // reference points of the test T-KMP (n = 360 rows)
+#endif
 using TestTkmp = Kmp<1, 9, kN, 6, 3>;
 using TestMkmp = Kmp<3, 3, 30, 2, 0>;
 constexpr double kTend = 10.0;  // [s]

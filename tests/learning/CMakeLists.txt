@@ -7,5 +7,7 @@ target_compile_definitions(learning_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURC
 
 # Re-learns the shipped model from the shipped demos (~5 s native; far slower under qemu/sanitizers): label slow.
 wbl_add_gtest(learning_regen_test SOURCES shipped_model_regen_test.cpp LIBS wbl::learning LABELS slow TIMEOUT 600)
-target_include_directories(learning_regen_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(learning_regen_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET learning_regen_test)  # not built with WBL_SLOW_TESTS=OFF
+  target_include_directories(learning_regen_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(learning_regen_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -8,7 +8,9 @@ if(TARGET wbl_rt_callgrind)
 endif()
 if(TARGET wbl_sim_run)
   wbl_add_gtest(rt_scenario_tick_test SOURCES scenario_tick_test.cpp LIBS wbl::sim_run LABELS slow TIMEOUT 600)
-  target_compile_definitions(rt_scenario_tick_test PRIVATE WBL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/host/data/scenarios")
+  if(TARGET rt_scenario_tick_test)  # not built with WBL_SLOW_TESTS=OFF
+    target_compile_definitions(rt_scenario_tick_test PRIVATE WBL_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/host/data/scenarios")
+  endif()
 endif()
 
 # Per-tick instruction budget with callgrind (issue 6 item 3b): every shipped scenario through the simulator's

@@ -324,10 +324,22 @@ inline void shrink_z(State& s, const Qr& qr, int c0, int n) noexcept {
   s.r = n;
 }
 
+/// True when At (M x r) has full column rank: a Cholesky of At'At with a relative pivot floor proves it cheaply.
+template <int M, typename State>
+[[nodiscard]] inline bool at_has_full_column_rank(State& s) noexcept {
+  for (int j = 0; j < s.r; ++j)
+    for (int i = j; i < s.r; ++i) {
+      double v = 0.0;
+      for (int k = 0; k < M; ++k) v += s.at.coeff(k, i) * s.at.coeff(k, j);
+      s.gm.coeffRef(i, j) = v;
+    }
+  return cholesky(s.gm, s.r, 1e-10);
+}
+
 /// Solves one level. `a == nullptr` is the identity (tie-break) level with target b. update_z: lock and shrink Z.
 template <int M, typename State>
 inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double, M, State::kN>* a,
-                      const Eigen::Matrix<double, M, 1>& b, int level, bool update_z) noexcept {
+                      const Eigen::Matrix<double, M, 1>& b, int level, bool update_z, bool seed_working_set) noexcept {
   constexpr int N = State::kN;
   // Scale of the level gradient, for the relative multiplier thresholds.
   double amax = a == nullptr ? 1.0 : 0.0;
@@ -357,6 +369,39 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
     ++s.iterations;
     build_directions(s);
     compute_step<M>(s, cfg.rank_tolerance);
+
+    if (seed_working_set) {
+      // Cold start, first step: if the full step leaves the box in many coordinates (a saturated level), clamp it
+      // into the box and hold every clamped variable at its bound instead of meeting those bounds one ratio test
+      // at a time. The iterate stays feasible and W consistent, so this is the same primal active-set method from
+      // a better start; a wrong guess is released by its multiplier.
+      seed_working_set = false;
+      int leaving = 0;
+      for (int i = 0; i < N; ++i) {
+        const auto ui = static_cast<std::size_t>(i);
+        if (s.locked[ui] || s.in_w[ui]) continue;
+        const double v = s.x.coeff(i) + s.step.coeff(i);
+        leaving += (v > s.hi.coeff(i) || v < s.lo.coeff(i)) ? 1 : 0;
+      }
+      if (leaving >= 2) {
+        for (int i = 0; i < N; ++i) {
+          const auto ui = static_cast<std::size_t>(i);
+          if (s.locked[ui] || s.in_w[ui]) continue;
+          const double v = s.x.coeff(i) + s.step.coeff(i);
+          if (v >= s.hi.coeff(i) || v <= s.lo.coeff(i)) {
+            const std::int8_t sd = v >= s.hi.coeff(i) ? std::int8_t{1} : std::int8_t{-1};
+            s.x.coeffRef(i) = sd > 0 ? s.hi.coeff(i) : s.lo.coeff(i);
+            s.side[ui] = sd;
+            s.in_w[ui] = true;
+            s.w_list[static_cast<std::size_t>(s.w_count++)] = i;
+          } else {
+            s.x.coeffRef(i) = v;
+          }
+        }
+        residual<M>(s, a, b);
+        continue;
+      }
+    }
 
     // Ratio test against the bounds that are not held.
     double smax = 0.0;
@@ -437,6 +482,12 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
     s.r = 0;
     return;
   }
+  // At with full column rank leaves no freedom for any lower level, whatever is locked: prove it before paying for
+  // a basis shrink (the usual end of the last task level).
+  if (s.r <= M && at_has_full_column_rank<M>(s)) {
+    s.r = 0;
+    return;
+  }
   if (nl > 0) {
     if (s.z_selection) {
       int k = 0;
@@ -456,18 +507,9 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
     }
   }
   if (s.r == 0) return;
-  if (s.r <= M) {
-    // Usually At has full column rank here (nothing left): a Cholesky of At'At proves it cheaply.
-    for (int j = 0; j < s.r; ++j)
-      for (int i = j; i < s.r; ++i) {
-        double v = 0.0;
-        for (int k = 0; k < M; ++k) v += s.at.coeff(k, i) * s.at.coeff(k, j);
-        s.gm.coeffRef(i, j) = v;
-      }
-    if (cholesky(s.gm, s.r, 1e-10)) {
-      s.r = 0;
-      return;
-    }
+  if (nl > 0 && s.r <= M && at_has_full_column_rank<M>(s)) {
+    s.r = 0;
+    return;
   }
   // Z <- Z null(At): QR of At' (r x M) keeping the independent task rows (in order; a row whose part orthogonal to
   // the previous ones is below rank_tolerance of its norm is dependent); Q's trailing columns span the nullspace.
@@ -584,13 +626,13 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
           ? void()
           : detail::run_level<ProblemType::kRows[K]>(
                 s, settings_, &std::get<K>(p.levels).a, std::get<K>(p.levels).b, static_cast<int>(K),
-                static_cast<int>(K) + 1 < kLevels || settings_.tie_break)),
+                static_cast<int>(K) + 1 < kLevels || settings_.tie_break, K == 0 && !warm)),
      ...);
   }(kIdx);
   free_dim = s.r;
   if (settings_.tie_break && !s.limit_hit && s.r > 0) {
     detail::run_level<N>(s, settings_, static_cast<const Eigen::Matrix<double, N, N>*>(nullptr), p.x_tie, kLevels,
-                         false);
+                         false, false);
   }
 
   out.x = s.x;
