@@ -106,6 +106,7 @@ Status Controller::configure(const ControllerConfig& c) noexcept {
     return Status::kInvalidConfig;
   }
   if ((l.ddq_min.array() >= 0.0).any() || (l.ddq_max.array() <= 0.0).any()) return Status::kInvalidConfig;
+  if (!(std::isfinite(c.limit_margin) && c.limit_margin >= 0.0 && c.limit_margin < 0.5)) return Status::kInvalidConfig;
   if (!c.q_posture.allFinite() || (c.q_posture.array() < l.q_min.array()).any() ||
       (c.q_posture.array() > l.q_max.array()).any()) {
     return Status::kInvalidConfig;
@@ -302,14 +303,15 @@ Status Controller::step_impl(const ControllerInput& in, ControllerOutput& out) n
     l2.b.coeffRef(kBaseDof + i) = w * (c.q_posture.coeff(i) - q_star_.coeff(kBaseDof + i)) / dt;
   }
 
-  // Box: acceleration > velocity > position (arm), per joint.
+  // Box: acceleration > velocity > position (arm), per joint; velocity and acceleration with the limit margin.
+  const double keep = 1.0 - c.limit_margin;
   for (int i = 0; i < kDof; ++i) {
     JointBoxInput bi{};
     bi.dq_prev = dq_star_.coeff(i);
-    bi.dq_min = c.limits.dq_min.coeff(i);
-    bi.dq_max = c.limits.dq_max.coeff(i);
-    bi.ddq_min = c.limits.ddq_min.coeff(i);
-    bi.ddq_max = c.limits.ddq_max.coeff(i);
+    bi.dq_min = keep * c.limits.dq_min.coeff(i);
+    bi.dq_max = keep * c.limits.dq_max.coeff(i);
+    bi.ddq_min = keep * c.limits.ddq_min.coeff(i);
+    bi.ddq_max = keep * c.limits.ddq_max.coeff(i);
     if (i >= kBaseDof) {
       bi.has_position = true;
       bi.q_star = q_star_.coeff(i);

@@ -84,6 +84,11 @@ struct ControllerConfig {
   /// (dq dt + dq^2/(2 ddq_max) <= distance to the limit), so position, velocity and acceleration limits stay
   /// jointly feasible. false: the paper's one-step bound only.
   bool brake_aware_position_limits = true;
+  /// [-] fraction of the velocity and acceleration limits kept in reserve, [0, 0.5). The arm servos to q* (the
+  /// integrated command), so any lag of the joint behind q* adds to the velocity the joint needs; commanding at
+  /// exactly the hardware limit leaves no room to take that lag back, and a rounding-level lag then grows until the
+  /// plant clamps (seen in reactive_reaching). 1 % of headroom lets the lag close instead.
+  double limit_margin = 0.01;
 
   ArmVec impedance_kp = ArmVec::Constant(20.0);  ///< [Nm/rad] eq. 8 stiffness, > 0
   ArmVec impedance_kd = ArmVec::Constant(8.0);   ///< [Nm s/rad] eq. 8 damping, > 0
