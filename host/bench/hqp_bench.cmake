@@ -8,3 +8,10 @@ if(WBL_TEST_ORACLES AND WBL_ALGLIB_LIBRARY AND WBL_ALGLIB_INCLUDE)
   target_link_libraries(wbl_bench_hqp PRIVATE ${WBL_ALGLIB_LIBRARY})
   target_compile_definitions(wbl_bench_hqp PRIVATE WBL_HQP_BENCH_ALGLIB=1)
 endif()
+# The warm set is the sequence of HQP problems the controller builds along a shipped scenario (simulator runner);
+# without the simulator the bench falls back to a synthetic closed-loop trajectory.
+if(TARGET wbl_sim_run)
+  target_link_libraries(wbl_bench_hqp PRIVATE wbl::sim_run)
+  target_compile_definitions(wbl_bench_hqp PRIVATE WBL_HQP_BENCH_SCENARIO=1
+                             WBL_DEFAULT_SCENARIO="${PROJECT_SOURCE_DIR}/host/data/scenarios/reactive_pick_and_place.scn")
+endif()

@@ -2,13 +2,17 @@
 /// Issue 3 item 7: HQP solve time, ours vs ALGLIB QP-BLEIC (the paper's solver) on identical problems in one run.
 ///   cold: independent random problems (reachable / saturated families of tests/hqp/hqp_problem_gen.hpp), each
 ///         solved without warm start;
-///   warm: a sequence of correlated problems along a trajectory, solved in order with the warm start as in the
-///         1 kHz loop (ALGLIB: each tick a fresh two-level solve, as the paper does).
+///   warm: the sequence of problems the controller builds along a shipped scenario (default: the reactive
+///         pick-and-place, 31 k ticks, simulator in the loop), solved in order with the warm start as in the 1 kHz
+///         loop (ALGLIB: each tick a fresh two-level solve, as the paper does). Without the simulator build, a
+///         synthetic closed-loop trajectory.
 /// Per solver and set: median / p99 / p99.9 / max in microseconds, as the per-problem minimum over R repeats
 /// (noise-robust, hqp.md §3.5) and raw (every single timing).
 ///
 /// Usage: wbl_bench_hqp [--cold N] [--ticks N] [--repeats R] [--seed S] [--no-alglib]
-///                      [--sequence FILE]   warm set read from FILE instead of the synthetic trajectory
+///                      [--scenario FILE]   warm set: the controller's problems along this scenario (.scn)
+///                      [--synthetic]       warm set: the synthetic trajectory (--ticks long)
+///                      [--sequence FILE]   warm set read from FILE
 ///                      [--dump FILE]       write the warm set to FILE (same format)
 /// Sequence file format: one problem per line, 196 whitespace-separated numbers:
 ///   A0 (6x10 row-major, 60) b0 (6) A1 (10x10 row-major, 100) b1 (10) lo (10) hi (10).
@@ -32,6 +36,13 @@
 #endif
 #include "hqp_problem_gen.hpp"
 #include "wbl/hqp/hqp.hpp"
+#if defined(WBL_HQP_BENCH_SCENARIO)
+#include <memory>
+
+#include "wbl/sim/run/model_data.hpp"
+#include "wbl/sim/run/runner.hpp"
+#include "wbl/sim/scenario.hpp"
+#endif
 
 namespace {
 
@@ -103,6 +114,28 @@ Eigen::Matrix<double, 10, 1> nullspace_qr(const WholeBodyHqpProblem& p) {
   const Eigen::Matrix<double, 4, 1> z = qr1.solve(Eigen::Matrix<double, 10, 1>(l1.b - l1.a * x1));
   return x1 + nb * z;
 }
+
+#if defined(WBL_HQP_BENCH_SCENARIO)
+/// The HQP problem of every controller tick of a full simulated run of `path` (its model or the default one).
+bool scenario_sequence(const std::string& path, std::vector<WholeBodyHqpProblem>& out, std::string& err) {
+  const auto sr = wbl::sim::load_scenario(path);
+  if (!sr.ok) {
+    err = sr.error;
+    return false;
+  }
+  auto model = std::make_unique<wbl::sim::run::ModelData>();
+  const std::string model_path = !sr.scenario.model.empty() ? sr.scenario.model : wbl::sim::run::default_model_path();
+  if (!wbl::sim::run::load_model(model_path, *model, &err)) return false;
+  auto run = std::make_unique<wbl::sim::run::Runner>();
+  if (!run->setup(sr.scenario, *model, wbl::sim::run::RunOptions{}, &err)) return false;
+  out.reserve(run->tick_count());
+  while (!run->done()) {
+    run->tick();
+    out.push_back(run->controller().last_problem());
+  }
+  return !out.empty();
+}
+#endif
 
 bool read_sequence(const std::string& path, std::vector<WholeBodyHqpProblem>& out) {
   std::ifstream f(path);
@@ -198,7 +231,11 @@ int main(int argc, char** argv) {
   int cold_n = 20000, ticks = 20000, repeats = 3;
   std::uint64_t seed = 0xBE7C4ULL;
   bool with_alglib = true;
-  std::string seq_in, seq_out;
+  std::string seq_in, seq_out, scenario;
+  bool synthetic = false;
+#if defined(WBL_HQP_BENCH_SCENARIO)
+  scenario = WBL_DEFAULT_SCENARIO;
+#endif
   for (int i = 1; i < argc; ++i) {
     const auto arg = [&](const char* n) { return std::strcmp(argv[i], n) == 0 && i + 1 < argc; };
     if (arg("--cold")) cold_n = std::atoi(argv[++i]);
@@ -207,6 +244,8 @@ int main(int argc, char** argv) {
     else if (arg("--seed")) seed = std::strtoull(argv[++i], nullptr, 0);
     else if (arg("--sequence")) seq_in = argv[++i];
     else if (arg("--dump")) seq_out = argv[++i];
+    else if (arg("--scenario")) scenario = argv[++i];
+    else if (std::strcmp(argv[i], "--synthetic") == 0) synthetic = true;
     else if (std::strcmp(argv[i], "--no-alglib") == 0) with_alglib = false;
     else {
       std::fprintf(stderr, "unknown argument %s\n", argv[i]);
@@ -231,6 +270,18 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::printf("warm set: %zu problems from %s\n", seq.size(), seq_in.c_str());
+  } else if (!synthetic && !scenario.empty()) {
+#if defined(WBL_HQP_BENCH_SCENARIO)
+    std::string err;
+    if (!scenario_sequence(scenario, seq, err)) {
+      std::fprintf(stderr, "cannot run scenario %s: %s\n", scenario.c_str(), err.c_str());
+      return 1;
+    }
+    std::printf("warm set: the controller's HQP problems along %s, %zu ticks\n", scenario.c_str(), seq.size());
+#else
+    std::fprintf(stderr, "--scenario needs the simulator build (WBL_BUILD_SIM=ON)\n");
+    return 2;
+#endif
   } else {
     seq = synthetic_sequence(ticks, seed);
     std::printf("warm set: synthetic closed-loop trajectory, %zu ticks\n", seq.size());
@@ -287,8 +338,9 @@ int main(int argc, char** argv) {
                        std::to_string(sink != sink ? 0 : 1));
   }
   for (const auto& [name, set] : sets) run(name, set, false);
-  run("warm-traj", seq, true);
-  run("warm-traj", seq, false);  // the same sequence solved cold, for the warm-start gain
+  const std::string warm_name = seq_in.empty() && !synthetic && !scenario.empty() ? "warm-scn" : "warm-traj";
+  run(warm_name, seq, true);
+  run(warm_name, seq, false);  // the same sequence solved cold, for the warm-start gain
   std::printf("\n");
   for (const auto& n : notes) std::printf("%s\n", n.c_str());
   return 0;

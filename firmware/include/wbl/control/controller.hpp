@@ -187,6 +187,9 @@ class Controller {
   [[nodiscard]] bool ready() const noexcept { return configured_ && initialized_; }
   [[nodiscard]] const JointVec& q_star() const noexcept { return q_star_; }
   [[nodiscard]] const JointVec& dq_star() const noexcept { return dq_star_; }
+  /// The HQP problem the last step() built (level 1 CLIK, level 2 base + posture, the box): read-only, for
+  /// benchmarks and diagnostics (wbl_bench_hqp replays a scenario's sequence of them).
+  [[nodiscard]] const hqp::WholeBodyHqpProblem& last_problem() const noexcept { return problem_; }
 
  private:
   void resynchronize(const hal::BaseState& base, const hal::ArmState& arm) noexcept;

@@ -155,6 +155,8 @@ inline void build_directions(State& s) noexcept {
   }
   const int wr = s.wqr.rank;
   s.p = s.r - wr;
+  s.p_identity = wr == 0;  // nothing held: P = I, and compute_step skips both products with it
+  if (s.p_identity) return;
   for (int j = 0; j < s.p; ++j) {
     for (int i = 0; i < s.r; ++i) s.pm.coeffRef(i, j) = i == wr + j ? 1.0 : 0.0;
     auto col = s.pm.col(j);
@@ -175,6 +177,9 @@ inline void compute_step(State& s, double rank_tol) noexcept {
       const int u = s.p_idx[static_cast<std::size_t>(j)];
       for (int i = 0; i < M; ++i) s.bm.coeffRef(i, j) = s.at.coeff(i, u);
     }
+  } else if (s.p_identity) {
+    for (int j = 0; j < p; ++j)
+      for (int i = 0; i < M; ++i) s.bm.coeffRef(i, j) = s.at.coeff(i, j);
   } else {
     for (int j = 0; j < p; ++j)
       for (int i = 0; i < M; ++i) {
@@ -260,6 +265,10 @@ inline void compute_step(State& s, double rank_tol) noexcept {
     return;
   }
   for (int k = 0; k < s.r; ++k) {
+    if (s.p_identity) {
+      s.du.coeffRef(k) = s.sv.coeff(k);
+      continue;
+    }
     double v = 0.0;
     for (int j = 0; j < p; ++j) v += s.pm.coeff(k, j) * s.sv.coeff(j);
     s.du.coeffRef(k) = v;

@@ -45,6 +45,7 @@ struct SolverState {
   Eigen::Matrix<double, N, N> pm = Eigen::Matrix<double, N, N>::Zero();         ///< P = null(Y_W) (r x p), non-selection mode
   std::array<int, N> p_idx{};             ///< selection mode: u-indices of the free coordinates
   int p = 0;
+  bool p_identity = false;  ///< non-selection mode with no working-set rows: P = I (r x r), never formed
   Eigen::Matrix<double, kMaxRows, N> bm = Eigen::Matrix<double, kMaxRows, N>::Zero();  ///< B = At P (M x p)
   Eigen::Matrix<double, kMaxRows, kMaxRows> gm = Eigen::Matrix<double, kMaxRows, kMaxRows>::Zero();  ///< normal matrix (Cholesky in place)
   Eigen::Matrix<double, kMaxRows, kMaxRows> g0 = Eigen::Matrix<double, kMaxRows, kMaxRows>::Zero();  ///< selection mode: At At' over all unlocked columns

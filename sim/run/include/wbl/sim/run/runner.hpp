@@ -70,6 +70,7 @@ class Runner {
   [[nodiscard]] const Simulator& sim() const noexcept { return sim_; }
   [[nodiscard]] Simulator& sim() noexcept { return sim_; }
   [[nodiscard]] const Scenario& scenario() const noexcept { return scenario_; }
+  [[nodiscard]] const control::Controller& controller() const noexcept { return *controller_; }
   [[nodiscard]] const ModelData& model() const noexcept { return *model_; }
   [[nodiscard]] double tau0() const noexcept { return tau0_; }
   [[nodiscard]] double tau_end() const noexcept { return tau_end_; }
