@@ -30,6 +30,7 @@
 #include <vector>
 
 #include <Eigen/QR>
+#include <benchmark/benchmark.h>  // DoNotOptimize only: this program times with its own loop
 
 #if defined(WBL_HQP_BENCH_ALGLIB)
 #include "hqp_alglib.hpp"
@@ -231,7 +232,7 @@ int main(int argc, char** argv) {
   int cold_n = 20000, ticks = 20000, repeats = 3;
   std::uint64_t seed = 0xBE7C4ULL;
   bool with_alglib = true;
-  std::string seq_in, seq_out, scenario;
+  std::string seq_in, seq_out, scenario, warm_name = "warm-traj";
   bool synthetic = false;
 #if defined(WBL_HQP_BENCH_SCENARIO)
   scenario = WBL_DEFAULT_SCENARIO;
@@ -278,6 +279,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::printf("warm set: the controller's HQP problems along %s, %zu ticks\n", scenario.c_str(), seq.size());
+    warm_name = "warm-scn";
 #else
     std::fprintf(stderr, "--scenario needs the simulator build (WBL_BUILD_SIM=ON)\n");
     return 2;
@@ -330,15 +332,17 @@ int main(int argc, char** argv) {
   {
     // The yardstick (no bounds, see nullspace_qr) on the reachable cold set.
     const auto& set = sets.front().second;
-    double sink = 0.0;
     Timing tn = time_set(
-        set, repeats, [&](const WholeBodyHqpProblem& p, Timing&, bool) { sink += nullspace_qr(p)(0); }, false, [] {});
+        set, repeats,
+        [](const WholeBodyHqpProblem& p, Timing&, bool) {
+          const Eigen::Matrix<double, 10, 1> x = nullspace_qr(p);
+          benchmark::DoNotOptimize(x);
+        },
+        false, [] {});
     row(sets.front().first.c_str(), "nullspace_qr", "min-of-R", stats(tn.min_us));
-    notes.emplace_back("nullspace_qr: both levels, no bounds (hqp.md 3.2 yardstick: 1.46 us median there); sink " +
-                       std::to_string(sink != sink ? 0 : 1));
+    notes.emplace_back("nullspace_qr: both levels, no bounds (hqp.md 3.2 yardstick: 1.46 us median there)");
   }
   for (const auto& [name, set] : sets) run(name, set, false);
-  const std::string warm_name = seq_in.empty() && !synthetic && !scenario.empty() ? "warm-scn" : "warm-traj";
   run(warm_name, seq, true);
   run(warm_name, seq, false);  // the same sequence solved cold, for the warm-start gain
   std::printf("\n");

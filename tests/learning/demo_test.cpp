@@ -1,8 +1,6 @@
 // Synthetic demonstrations (tools/demos): determinism, the shipped data set, and sanity against the paper's task.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>

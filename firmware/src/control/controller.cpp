@@ -123,6 +123,13 @@ Status Controller::configure(const ControllerConfig& c) noexcept {
   if (!ok(solver_.configure(c.hqp))) return Status::kInvalidConfig;
 
   config_ = c;
+  // The box's velocity and acceleration limits with the margin, once here rather than every tick.
+  const double keep = 1.0 - c.limit_margin;
+  box_limits_ = c.limits;
+  box_limits_.dq_min *= keep;
+  box_limits_.dq_max *= keep;
+  box_limits_.ddq_min *= keep;
+  box_limits_.ddq_max *= keep;
   filter_alpha_ = (c.ee_velocity_filter_tau > 0.0) ? 1.0 - std::exp(-c.dt / c.ee_velocity_filter_tau) : 1.0;
   configured_ = true;
   initialized_ = false;
@@ -304,19 +311,19 @@ Status Controller::step_impl(const ControllerInput& in, ControllerOutput& out) n
   }
 
   // Box: acceleration > velocity > position (arm), per joint; velocity and acceleration with the limit margin.
-  const double keep = 1.0 - c.limit_margin;
+  const JointLimits& bl = box_limits_;
   for (int i = 0; i < kDof; ++i) {
     JointBoxInput bi{};
     bi.dq_prev = dq_star_.coeff(i);
-    bi.dq_min = keep * c.limits.dq_min.coeff(i);
-    bi.dq_max = keep * c.limits.dq_max.coeff(i);
-    bi.ddq_min = keep * c.limits.ddq_min.coeff(i);
-    bi.ddq_max = keep * c.limits.ddq_max.coeff(i);
+    bi.dq_min = bl.dq_min.coeff(i);
+    bi.dq_max = bl.dq_max.coeff(i);
+    bi.ddq_min = bl.ddq_min.coeff(i);
+    bi.ddq_max = bl.ddq_max.coeff(i);
     if (i >= kBaseDof) {
       bi.has_position = true;
       bi.q_star = q_star_.coeff(i);
-      bi.q_min = c.limits.q_min.coeff(i - kBaseDof);
-      bi.q_max = c.limits.q_max.coeff(i - kBaseDof);
+      bi.q_min = bl.q_min.coeff(i - kBaseDof);
+      bi.q_max = bl.q_max.coeff(i - kBaseDof);
       bi.brake_aware = c.brake_aware_position_limits;
     }
     const JointBox box = joint_box(bi, dt);

@@ -197,6 +197,7 @@ class Controller {
   void write_safe_command(const ControllerInput& in, bool arm_q_usable, ControllerOutput& out) noexcept;
 
   ControllerConfig config_{};
+  JointLimits box_limits_ = JointLimits::panda_on_mobile_base();  ///< config_.limits with limit_margin applied
   double filter_alpha_ = 1.0;
   bool configured_ = false;
   bool initialized_ = false;

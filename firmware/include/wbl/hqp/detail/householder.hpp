@@ -1,8 +1,8 @@
 #pragma once
 /// @file householder.hpp
-/// Small fixed-capacity Householder QR (LAPACK layout: R on and above the diagonal, reflector vectors with an implicit
-/// leading 1 below it, one tau per reflector). Hand-written because Eigen's rank-revealing decompositions reference
-/// malloc; the sizes here are at most 10 x 16, so plain loops are as fast as anything blocked.
+/// Small fixed-capacity Householder QR: R on and above the diagonal of `m`, the reflector vectors in `u` (full length,
+/// zero-padded), one tau per reflector. Hand-written because Eigen's rank-revealing decompositions reference malloc;
+/// the sizes here are at most 10 x 16, so plain loops are as fast as anything blocked.
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
@@ -11,11 +11,12 @@ namespace wbl::hqp::detail {
 
 template <int MaxR, int MaxC>
 struct HouseholderQr {
-  /// Input columns on entry, factors on exit. Entries outside the rows x cols in use are stale but always finite
-  /// (zero from construction, then earlier factors): the padded products below multiply them by exact zeros.
+  /// Input columns on entry; R on and above the diagonal on exit (below it: stale, not used). Entries outside the
+  /// rows x cols in use are stale but always finite (zero from construction, then earlier factors): the padded
+  /// products below multiply them by exact zeros.
   Eigen::Matrix<double, MaxR, MaxC> m = Eigen::Matrix<double, MaxR, MaxC>::Zero();
-  /// Reflector k as a full-length vector: zero above row k and from `rows` on, u(k, k) = 1. The same numbers as
-  /// m's sub-diagonal part, padded, so every reflection is one fixed-size (unrolled, vectorised) dot and axpy.
+  /// Reflector k as a full-length vector: zero above row k and from `rows` on, u(k, k) = 1, so every reflection is
+  /// one fixed-size (unrolled, vectorised) dot and axpy.
   Eigen::Matrix<double, MaxR, MaxC> u = Eigen::Matrix<double, MaxR, MaxC>::Zero();
   std::array<double, MaxC> tau{};
   std::array<int, MaxC> perm{};  ///< factor column k holds input column perm[k]
@@ -23,7 +24,7 @@ struct HouseholderQr {
   int cols = 0;
   int rank = 0;  ///< number of reflectors (= accepted/independent columns)
 
-  /// Builds reflector k from m(k:rows, k) and applies it to columns k+1..cols-1. Returns |R(k,k)|.
+  /// Builds reflector k from m(k:rows, k) into u(:, k) and tau[k]; R(k, k) goes to m(k, k). Returns |R(k,k)|.
   double make_reflector(int k) noexcept {
     double sq = 0.0;
     for (int i = k + 1; i < rows; ++i) sq += m.coeff(i, k) * m.coeff(i, k);
@@ -39,10 +40,7 @@ struct HouseholderQr {
     auto uk = u.col(k);
     uk.setZero();
     uk.coeffRef(k) = 1.0;
-    for (int i = k + 1; i < rows; ++i) {
-      m.coeffRef(i, k) *= inv;
-      uk.coeffRef(i) = m.coeff(i, k);
-    }
+    for (int i = k + 1; i < rows; ++i) uk.coeffRef(i) = m.coeff(i, k) * inv;
     m.coeffRef(k, k) = beta;
     return norm;
   }
@@ -137,7 +135,7 @@ struct HouseholderQr {
     for (int k = rank - 1; k >= 0; --k) reflect(k, v);
   }
 
-  /// v <- H_k v with the k-th stored reflector H_k = I - tau_k u_k u_k' (u_k = [1; m(k+1:rows, k)]).
+  /// v <- H_k v with the k-th stored reflector H_k = I - tau_k u_k u_k'.
   template <typename V>
   void reflect(int k, V& v) const noexcept {
     const double t = tau[static_cast<std::size_t>(k)];

@@ -32,6 +32,16 @@ template <typename M>
 [[nodiscard]] inline double dmin(double a, double b) noexcept { return a < b ? a : b; }
 [[nodiscard]] inline double dabs(double a) noexcept { return a < 0.0 ? -a : a; }
 
+/// Holds `var` at its bound `side` (-1 lower, +1 upper): x_var on the bound, var appended to the working set.
+template <typename State>
+inline void add_to_w(State& s, int var, std::int8_t side) noexcept {
+  const auto uv = static_cast<std::size_t>(var);
+  s.x.coeffRef(var) = side > 0 ? s.hi.coeff(var) : s.lo.coeff(var);
+  s.side[uv] = side;
+  s.in_w[uv] = true;
+  s.w_list[static_cast<std::size_t>(s.w_count++)] = var;
+}
+
 template <typename State>
 inline void remove_from_w(State& s, int var) noexcept {
   int k = 0;
@@ -155,8 +165,7 @@ inline void build_directions(State& s) noexcept {
   }
   const int wr = s.wqr.rank;
   s.p = s.r - wr;
-  s.p_identity = wr == 0;  // nothing held: P = I, and compute_step skips both products with it
-  if (s.p_identity) return;
+  if (wr == 0) return;  // nothing held: P = I (p == r), and compute_step skips both products with it
   for (int j = 0; j < s.p; ++j) {
     for (int i = 0; i < s.r; ++i) s.pm.coeffRef(i, j) = i == wr + j ? 1.0 : 0.0;
     auto col = s.pm.col(j);
@@ -177,7 +186,7 @@ inline void compute_step(State& s, double rank_tol) noexcept {
       const int u = s.p_idx[static_cast<std::size_t>(j)];
       for (int i = 0; i < M; ++i) s.bm.coeffRef(i, j) = s.at.coeff(i, u);
     }
-  } else if (s.p_identity) {
+  } else if (p == s.r) {  // P = I
     for (int j = 0; j < p; ++j)
       for (int i = 0; i < M; ++i) s.bm.coeffRef(i, j) = s.at.coeff(i, j);
   } else {
@@ -265,7 +274,7 @@ inline void compute_step(State& s, double rank_tol) noexcept {
     return;
   }
   for (int k = 0; k < s.r; ++k) {
-    if (s.p_identity) {
+    if (p == s.r) {  // P = I
       s.du.coeffRef(k) = s.sv.coeff(k);
       continue;
     }
@@ -398,11 +407,7 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
           if (s.locked[ui] || s.in_w[ui]) continue;
           const double v = s.x.coeff(i) + s.step.coeff(i);
           if (v >= s.hi.coeff(i) || v <= s.lo.coeff(i)) {
-            const std::int8_t sd = v >= s.hi.coeff(i) ? std::int8_t{1} : std::int8_t{-1};
-            s.x.coeffRef(i) = sd > 0 ? s.hi.coeff(i) : s.lo.coeff(i);
-            s.side[ui] = sd;
-            s.in_w[ui] = true;
-            s.w_list[static_cast<std::size_t>(s.w_count++)] = i;
+            add_to_w(s, i, v >= s.hi.coeff(i) ? std::int8_t{1} : std::int8_t{-1});
           } else {
             s.x.coeffRef(i) = v;
           }
@@ -446,11 +451,7 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
       s.x.coeffRef(i) = dmin(dmax(v, s.lo.coeff(i)), s.hi.coeff(i));
     }
     if (block >= 0) {
-      const auto ub = static_cast<std::size_t>(block);
-      s.x.coeffRef(block) = block_side > 0 ? s.hi.coeff(block) : s.lo.coeff(block);
-      s.side[ub] = block_side;
-      s.in_w[ub] = true;
-      s.w_list[static_cast<std::size_t>(s.w_count++)] = block;
+      add_to_w(s, block, block_side);
       residual<M>(s, a, b);
       continue;
     }
@@ -616,10 +617,7 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
     if (warm) {
       const std::int8_t ps = s.prev_side[ui];
       if (ps != 0) {
-        s.x.coeffRef(i) = ps > 0 ? hi : lo;
-        s.side[ui] = ps;
-        s.in_w[ui] = true;
-        s.w_list[static_cast<std::size_t>(s.w_count++)] = i;
+        detail::add_to_w(s, i, ps);
       } else {
         s.x.coeffRef(i) = detail::dmin(detail::dmax(s.prev_x.coeff(i), lo), hi);
       }

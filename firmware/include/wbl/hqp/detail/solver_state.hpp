@@ -42,10 +42,10 @@ struct SolverState {
 
   Eigen::Matrix<double, kMaxRows, N> at = Eigen::Matrix<double, kMaxRows, N>::Zero();  ///< A Z (M x r)
   Eigen::Matrix<double, kMaxRows, 1> resid = Eigen::Matrix<double, kMaxRows, 1>::Zero();  ///< A x - b
-  Eigen::Matrix<double, N, N> pm = Eigen::Matrix<double, N, N>::Zero();         ///< P = null(Y_W) (r x p), non-selection mode
+  /// P = null(Y_W) (r x p), non-selection mode; not formed when p == r (nothing held: P = I)
+  Eigen::Matrix<double, N, N> pm = Eigen::Matrix<double, N, N>::Zero();
   std::array<int, N> p_idx{};             ///< selection mode: u-indices of the free coordinates
   int p = 0;
-  bool p_identity = false;  ///< non-selection mode with no working-set rows: P = I (r x r), never formed
   Eigen::Matrix<double, kMaxRows, N> bm = Eigen::Matrix<double, kMaxRows, N>::Zero();  ///< B = At P (M x p)
   Eigen::Matrix<double, kMaxRows, kMaxRows> gm = Eigen::Matrix<double, kMaxRows, kMaxRows>::Zero();  ///< normal matrix (Cholesky in place)
   Eigen::Matrix<double, kMaxRows, kMaxRows> g0 = Eigen::Matrix<double, kMaxRows, kMaxRows>::Zero();  ///< selection mode: At At' over all unlocked columns
