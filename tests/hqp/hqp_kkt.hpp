@@ -65,9 +65,16 @@ inline double nnls(const Eigen::MatrixXd& c, const Eigen::VectorXd& d, Eigen::Ve
         break;
       }
       double alpha = 1.0;
+      int blocking = -1;
       for (int i : idx)
-        if (s(i) <= 0.0) alpha = std::min(alpha, l(i) / (l(i) - s(i)));
+        if (s(i) <= 0.0 && l(i) / (l(i) - s(i)) <= alpha) {
+          alpha = l(i) / (l(i) - s(i));
+          blocking = i;
+        }
       l += alpha * (s - l);
+      // The blocking index leaves P at exactly zero: rounding in the interpolation can leave it at a tiny positive
+      // value (seen: 3e-241), which keeps it in P forever and stalls the method far from the NNLS optimum.
+      if (blocking >= 0) l(blocking) = 0.0;
       for (int i : idx)
         if (l(i) <= 1e-300) {
           in_p[static_cast<std::size_t>(i)] = false;

@@ -336,6 +336,24 @@ TEST(Hqp, KktOracleFlagsAPerturbedSolution) {
   EXPECT_EQ(detected, tried);
 }
 
+TEST(Hqp, KktOracleNnlsDoesNotStallWhenABlockingMultiplierRoundsToATinyPositive) {
+  // Regression for the oracle itself: on this system (the level-2 check of reachable problem 23007 of the ALGLIB
+  // test's seed) the Lawson-Hanson interpolation left a leaving multiplier at 3e-241 instead of 0, kept it in the
+  // passive set and stopped at residual 0.046. The exact solution is positive: 1.875, 0.0709, 0.00221, 0.276.
+  Eigen::MatrixXd c(4, 4);
+  c << 0.047584662733820317, -0.18814766362145702, 0.66097661217601589, 0.33887844367269893,  //
+      0.047305921283476035, -0.034849857476718205, -0.12640858738073768, 0.47718145983508037,  //
+      -0.11568450175581145, 0.74416273205710703, -0.10300592662874339, 0.50604728470133553,    //
+      0.045208460372069499, 0.1656605406617713, -0.48750396445542837, -0.34740821757178575;
+  Eigen::VectorXd d(4);
+  d << 0.17100296660540126, 0.21781630616384715, -0.02459049446040892, -0.00056728223226509659;
+  Eigen::VectorXd lam;
+  EXPECT_LT(wbl::hqp::testing::nnls(c, d, lam), 1e-12);
+  const Eigen::VectorXd exact = c.fullPivLu().solve(d);
+  EXPECT_LT((lam - exact).lpNorm<Eigen::Infinity>(), 1e-12);
+  EXPECT_GT(exact.minCoeff(), 0.0);
+}
+
 TEST(Hqp, SolveDoesNotAllocate) {
   using namespace wbl::hqp::testing;
   Generator gen(kSeed + 5);

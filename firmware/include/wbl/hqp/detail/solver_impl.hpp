@@ -100,21 +100,26 @@ inline void project_task(State& s, const Eigen::Matrix<double, M, State::kN>* a)
   if (s.z_selection) {
     for (int j = 0; j < s.r; ++j) {
       const int var = s.z_sel[static_cast<std::size_t>(j)];
-      for (int i = 0; i < M; ++i) s.at.coeffRef(i, j) = a == nullptr ? (i == var ? 1.0 : 0.0) : a->coeff(i, var);
+      auto col = s.at.col(j).template head<M>();
+      if (a != nullptr) {
+        col = a->col(var);
+      } else {
+        col.setZero();
+        col.coeffRef(var) = 1.0;
+      }
     }
     for (int j = s.r; j < N; ++j) s.at.col(j).setZero();  // the fixed-size products below rely on it
     return;
   }
   for (int j = 0; j < s.r; ++j) {
-    for (int i = 0; i < M; ++i) {
-      if (a == nullptr) {
-        s.at.coeffRef(i, j) = s.z.coeff(i, j);
-        continue;
-      }
-      double v = 0.0;
-      for (int k = 0; k < N; ++k) v += a->coeff(i, k) * s.z.coeff(k, j);
-      s.at.coeffRef(i, j) = v;
+    auto col = s.at.col(j).template head<M>();
+    if (a == nullptr) {
+      if constexpr (M == N) col = s.z.col(j);
+      continue;
     }
+    // A z_j as a sum of A's columns: fixed-length axpys (vectorised), no GEMV call
+    col = a->col(0) * s.z.coeff(0, j);
+    for (int k = 1; k < N; ++k) col += a->col(k) * s.z.coeff(k, j);
   }
 }
 
@@ -176,58 +181,44 @@ inline void build_directions(State& s) noexcept {
 /// Minimum-norm least-squares step: s = argmin ||B s + resid||, B = At P; then du = P s, step = Z du.
 template <int M, typename State>
 inline void compute_step(State& s, double rank_tol) noexcept {
-  constexpr int N = State::kN;
   const int p = s.p;
   s.step.setZero();
   if (p == 0) return;
   // B = At P (M x p)
   if (s.z_selection) {
     for (int j = 0; j < p; ++j) {
-      const int u = s.p_idx[static_cast<std::size_t>(j)];
-      for (int i = 0; i < M; ++i) s.bm.coeffRef(i, j) = s.at.coeff(i, u);
+      s.bm.col(j).template head<M>() = s.at.col(s.p_idx[static_cast<std::size_t>(j)]).template head<M>();
     }
   } else if (p == s.r) {  // P = I
-    for (int j = 0; j < p; ++j)
-      for (int i = 0; i < M; ++i) s.bm.coeffRef(i, j) = s.at.coeff(i, j);
+    for (int j = 0; j < p; ++j) s.bm.col(j).template head<M>() = s.at.col(j).template head<M>();
   } else {
-    for (int j = 0; j < p; ++j)
-      for (int i = 0; i < M; ++i) {
-        double v = 0.0;
-        for (int k = 0; k < s.r; ++k) v += s.at.coeff(i, k) * s.pm.coeff(k, j);
-        s.bm.coeffRef(i, j) = v;
-      }
+    for (int j = 0; j < p; ++j) {
+      auto col = s.bm.col(j).template head<M>();
+      col = s.at.col(0).template head<M>() * s.pm.coeff(0, j);
+      for (int k = 1; k < s.r; ++k) col += s.at.col(k).template head<M>() * s.pm.coeff(k, j);
+    }
   }
   // Normal equations with Cholesky (fast path); rank-deficient or badly conditioned -> pivoted QR (exact path).
   constexpr double kCholRel = 1e-10;  // pivot floor relative to the largest diagonal, i.e. cond(B) <~ 1e5
   bool done = false;
   if (p <= M) {
     for (int j = 0; j < p; ++j)
-      for (int i = j; i < p; ++i) {
-        double v = 0.0;
-        for (int k = 0; k < M; ++k) v += s.bm.coeff(k, i) * s.bm.coeff(k, j);
-        s.gm.coeffRef(i, j) = v;
-      }
+      for (int i = j; i < p; ++i)
+        s.gm.coeffRef(i, j) = s.bm.col(i).template head<M>().dot(s.bm.col(j).template head<M>());
     if (cholesky(s.gm, p, kCholRel)) {
-      for (int j = 0; j < p; ++j) {
-        double v = 0.0;
-        for (int k = 0; k < M; ++k) v -= s.bm.coeff(k, j) * s.resid.coeff(k);
-        s.sv.coeffRef(j) = v;
-      }
+      for (int j = 0; j < p; ++j) s.sv.coeffRef(j) = -s.bm.col(j).template head<M>().dot(s.resid.template head<M>());
       cholesky_solve(s.gm, p, s.sv);
       done = true;
     }
   } else {
     if (s.z_selection) {
       // B B' = At At' - sum over held columns (At At' is formed once per level): cheaper when few bounds are held.
-      for (int j = 0; j < M; ++j)
-        for (int i = j; i < M; ++i) {
-          double v = s.g0.coeff(i, j);
-          for (int c = 0; c < s.w_count; ++c) {
-            const int u = s.u_of[static_cast<std::size_t>(s.w_list[static_cast<std::size_t>(c)])];
-            v -= s.at.coeff(i, u) * s.at.coeff(j, u);
-          }
-          s.gm.coeffRef(i, j) = v;
-        }
+      auto g = s.gm.template topLeftCorner<M, M>();
+      g = s.g0.template topLeftCorner<M, M>();
+      for (int c = 0; c < s.w_count; ++c) {
+        const auto held = s.at.col(s.u_of[static_cast<std::size_t>(s.w_list[static_cast<std::size_t>(c)])]).template head<M>();
+        g.noalias() -= held.lazyProduct(held.transpose());  // full M x M rank-1 update: vectorised, no call
+      }
     } else {
       for (int j = 0; j < M; ++j)
         for (int i = j; i < M; ++i) {
@@ -239,11 +230,7 @@ inline void compute_step(State& s, double rank_tol) noexcept {
     if (cholesky(s.gm, M, kCholRel)) {
       for (int i = 0; i < M; ++i) s.tmp_m.coeffRef(i) = -s.resid.coeff(i);
       cholesky_solve(s.gm, M, s.tmp_m);
-      for (int j = 0; j < p; ++j) {
-        double v = 0.0;
-        for (int k = 0; k < M; ++k) v += s.bm.coeff(k, j) * s.tmp_m.coeff(k);
-        s.sv.coeffRef(j) = v;
-      }
+      for (int j = 0; j < p; ++j) s.sv.coeffRef(j) = s.bm.col(j).template head<M>().dot(s.tmp_m.template head<M>());
       done = true;
     }
   }
@@ -282,10 +269,7 @@ inline void compute_step(State& s, double rank_tol) noexcept {
     for (int j = 0; j < p; ++j) v += s.pm.coeff(k, j) * s.sv.coeff(j);
     s.du.coeffRef(k) = v;
   }
-  for (int k = 0; k < s.r; ++k) {
-    const double v = s.du.coeff(k);
-    for (int i = 0; i < N; ++i) s.step.coeffRef(i) += s.z.coeff(i, k) * v;
-  }
+  for (int k = 0; k < s.r; ++k) s.step.noalias() += s.z.col(k) * s.du.coeff(k);
 }
 
 /// Multipliers of the working set (sign-corrected: >= 0 means the bound is right to hold) from g_u = At' resid.
@@ -293,11 +277,7 @@ inline void compute_step(State& s, double rank_tol) noexcept {
 template <int M, typename State>
 inline void compute_multipliers(State& s) noexcept {
   if (s.w_count == 0) return;
-  for (int j = 0; j < s.r; ++j) {
-    double v = 0.0;
-    for (int i = 0; i < M; ++i) v += s.at.coeff(i, j) * s.resid.coeff(i);
-    s.du.coeffRef(j) = v;
-  }
+  for (int j = 0; j < s.r; ++j) s.du.coeffRef(j) = s.at.col(j).template head<M>().dot(s.resid.template head<M>());
   if (s.z_selection) {
     for (int c = 0; c < s.w_count; ++c) {
       const auto var = static_cast<std::size_t>(s.w_list[static_cast<std::size_t>(c)]);
@@ -312,6 +292,85 @@ inline void compute_multipliers(State& s) noexcept {
     const auto var = static_cast<std::size_t>(s.w_list[static_cast<std::size_t>(c)]);
     s.lambda[var] = -static_cast<double>(s.side[var]) * s.du.coeff(c);
   }
+}
+
+/// Range-space setup for a level whose At (M x r, r <= M) has full column rank: L L' = H = At'At, factored once for
+/// the whole level (the working set changes only the small w x w system below). False (rank-deficient or badly
+/// conditioned At, same pivot floor as compute_step's Cholesky) leaves the level on the nullspace path.
+template <int M, typename State>
+[[nodiscard]] inline bool factor_range_space(State& s) noexcept {
+  const int r = s.r;
+  for (int j = 0; j < r; ++j)
+    for (int i = j; i < r; ++i) {
+      s.hl.coeffRef(i, j) = s.at.col(i).template head<M>().dot(s.at.col(j).template head<M>());
+    }
+  return cholesky(s.hl, r, 1e-10);
+}
+
+/// Range-space step: d = argmin ||At d + resid|| subject to Y_W d = 0 (Y_W: the rows of Z of the held variables)
+/// from the KKT system H d + g + Y_W' mu = 0, g = At' resid:
+///   V = L^-1 Y_W',  y = L^-1 g,  (V'V) mu = -V'y,  d = -L'^-1 (y + V mu);  step = Z d.
+/// mu are the multipliers of W at the face optimum x + step (s.lambda, sign-corrected as compute_multipliers does),
+/// so a full step needs no second gradient. False when V'V fails its pivot floor (Y_W's rows numerically dependent):
+/// the caller then takes the nullspace path for this iteration, which drops the dependent rows.
+template <int M, typename State>
+[[nodiscard]] inline bool range_space_step(State& s) noexcept {
+  const int r = s.r;
+  const int w = s.w_count;
+  for (int j = 0; j < r; ++j)
+    s.yv.coeffRef(j) = s.at.col(j).template head<M>().dot(s.resid.template head<M>());
+  // forward substitution with L: y = L^-1 g, and V = L^-1 Y_W' column by column
+  for (int i = 0; i < r; ++i) {
+    double v = s.yv.coeff(i);
+    for (int k = 0; k < i; ++k) v -= s.hl.coeff(i, k) * s.yv.coeff(k);
+    s.yv.coeffRef(i) = v / s.hl.coeff(i, i);
+  }
+  for (int c = 0; c < w; ++c) {
+    const int var = s.w_list[static_cast<std::size_t>(c)];
+    const int uv = s.z_selection ? s.u_of[static_cast<std::size_t>(var)] : -1;
+    for (int i = 0; i < r; ++i) {
+      double v = s.z_selection ? (i == uv ? 1.0 : 0.0) : s.z.coeff(var, i);
+      for (int k = 0; k < i; ++k) v -= s.hl.coeff(i, k) * s.vm.coeff(k, c);
+      s.vm.coeffRef(i, c) = v / s.hl.coeff(i, i);
+    }
+  }
+  if (w > 0) {
+    if (w > r) return false;  // more held rows than freedom: some are dependent
+    for (int j = 0; j < w; ++j) {
+      for (int i = j; i < w; ++i) {
+        double v = 0.0;
+        for (int k = 0; k < r; ++k) v += s.vm.coeff(k, i) * s.vm.coeff(k, j);
+        s.vv.coeffRef(i, j) = v;
+      }
+      double t = 0.0;
+      for (int k = 0; k < r; ++k) t -= s.vm.coeff(k, j) * s.yv.coeff(k);
+      s.mu.coeffRef(j) = t;
+    }
+    if (!cholesky(s.vv, w, 1e-10)) return false;
+    cholesky_solve(s.vv, w, s.mu);
+    for (int c = 0; c < w; ++c) {
+      const auto var = static_cast<std::size_t>(s.w_list[static_cast<std::size_t>(c)]);
+      s.lambda[var] = static_cast<double>(s.side[var]) * s.mu.coeff(c);
+    }
+    for (int i = 0; i < r; ++i) {
+      double v = s.yv.coeff(i);
+      for (int c = 0; c < w; ++c) v += s.vm.coeff(i, c) * s.mu.coeff(c);
+      s.yv.coeffRef(i) = v;
+    }
+  }
+  // back substitution with L': du = -L'^-1 (y + V mu)
+  for (int i = r - 1; i >= 0; --i) {
+    double v = s.yv.coeff(i);
+    for (int k = i + 1; k < r; ++k) v -= s.hl.coeff(k, i) * s.du.coeff(k);
+    s.du.coeffRef(i) = v / s.hl.coeff(i, i);
+  }
+  s.step.setZero();
+  if (s.z_selection) {
+    for (int j = 0; j < r; ++j) s.step.coeffRef(s.z_sel[static_cast<std::size_t>(j)]) = -s.du.coeff(j);
+    return true;
+  }
+  for (int k = 0; k < r; ++k) s.step.noalias() -= s.z.col(k) * s.du.coeff(k);
+  return true;
 }
 
 /// Z <- Z * basis, basis = columns [c0, c0 + n) of the leading r x r block of Q of `qr` (Q applied to unit vectors).
@@ -347,9 +406,7 @@ template <int M, typename State>
 [[nodiscard]] inline bool at_has_full_column_rank(State& s) noexcept {
   for (int j = 0; j < s.r; ++j)
     for (int i = j; i < s.r; ++i) {
-      double v = 0.0;
-      for (int k = 0; k < M; ++k) v += s.at.coeff(k, i) * s.at.coeff(k, j);
-      s.gm.coeffRef(i, j) = v;
+      s.gm.coeffRef(i, j) = s.at.col(i).template head<M>().dot(s.at.col(j).template head<M>());
     }
   return cholesky(s.gm, s.r, 1e-10);
 }
@@ -360,14 +417,10 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
                       const Eigen::Matrix<double, M, 1>& b, int level, bool update_z, bool seed_working_set) noexcept {
   constexpr int N = State::kN;
   // Scale of the level gradient, for the relative multiplier thresholds.
-  double amax = a == nullptr ? 1.0 : 0.0;
-  if (a != nullptr)
-    for (int j = 0; j < N; ++j)
-      for (int i = 0; i < M; ++i) amax = dmax(amax, dabs(a->coeff(i, j)));
-  double bmax = 0.0;
-  for (int i = 0; i < M; ++i) bmax = dmax(bmax, dabs(b.coeff(i)));
-  double xmax = 0.0;
-  for (int i = 0; i < N; ++i) xmax = dmax(xmax, dabs(s.x.coeff(i)));
+  // (finite input, checked by solve(): the vectorised max of |.| is exact whatever its order)
+  const double amax = a == nullptr ? 1.0 : a->cwiseAbs().maxCoeff();
+  const double bmax = b.cwiseAbs().maxCoeff();
+  const double xmax = s.x.cwiseAbs().maxCoeff();
   const double gscale = static_cast<double>(M) * amax * (bmax + static_cast<double>(N) * amax * xmax) + 1e-300;
 
   if (s.z_selection)
@@ -378,6 +431,7 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
     s.g0.template topLeftCorner<M, M>().noalias() =
         s.at.template topRows<M>().lazyProduct(s.at.template topRows<M>().transpose());  // columns >= r are zero
   }
+  s.range_space = s.r <= M && factor_range_space<M>(s);
 
   for (;;) {
     if (s.iterations >= cfg.max_iterations) {
@@ -385,8 +439,11 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
       return;
     }
     ++s.iterations;
-    build_directions(s);
-    compute_step<M>(s, cfg.rank_tolerance);
+    const bool range_step = s.range_space && range_space_step<M>(s);
+    if (!range_step) {
+      build_directions(s);
+      compute_step<M>(s, cfg.rank_tolerance);
+    }
 
     if (seed_working_set) {
       // Cold start, first step: if the full step leaves the box in many coordinates (a saturated level), clamp it
@@ -418,9 +475,7 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
     }
 
     // Ratio test against the bounds that are not held.
-    double smax = 0.0;
-    for (int i = 0; i < N; ++i) smax = dmax(smax, dabs(s.step.coeff(i)));
-    const double thr = 1e-12 * smax;
+    const double thr = 1e-12 * s.step.cwiseAbs().maxCoeff();
     double alpha = 1.0;
     int block = -1;
     std::int8_t block_side = 0;
@@ -456,8 +511,8 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
       continue;
     }
     residual<M>(s, a, b);
-    // At the optimum of the current face: check the multipliers.
-    compute_multipliers<M>(s);
+    // At the optimum of the current face: check the multipliers (the range-space step already gave them).
+    if (!range_step) compute_multipliers<M>(s);
     int worst = -1;
     double wl = -cfg.dual_tolerance * gscale;
     for (int c = 0; c < s.w_count; ++c) {
@@ -494,7 +549,7 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
   }
   // At with full column rank leaves no freedom for any lower level, whatever is locked: prove it before paying for
   // a basis shrink (the usual end of the last task level).
-  if (s.r <= M && at_has_full_column_rank<M>(s)) {
+  if (s.range_space || (s.r <= M && at_has_full_column_rank<M>(s))) {
     s.r = 0;
     return;
   }

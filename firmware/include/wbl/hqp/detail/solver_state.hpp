@@ -54,6 +54,15 @@ struct SolverState {
   Eigen::Matrix<double, N, 1> du = Eigen::Matrix<double, N, 1>::Zero();  ///< u-step (r) / scratch
   Vec step = Vec::Zero();          ///< x-step (N)
 
+  /// Range-space path (levels whose At has full column rank r <= M): H = At'At = L L' once per level; per iteration
+  /// V = L^-1 Y_W' (r x w) and the w x w Cholesky of V'V give the step and the multipliers together.
+  bool range_space = false;
+  Eigen::Matrix<double, N, N> hl = Eigen::Matrix<double, N, N>::Zero();  ///< L (lower) of H = At'At
+  Eigen::Matrix<double, N, N> vm = Eigen::Matrix<double, N, N>::Zero();  ///< V = L^-1 Y_W' (r x w)
+  Eigen::Matrix<double, N, N> vv = Eigen::Matrix<double, N, N>::Zero();  ///< V'V (w x w), Cholesky in place
+  Eigen::Matrix<double, N, 1> yv = Eigen::Matrix<double, N, 1>::Zero();  ///< y = L^-1 At' resid (r)
+  Eigen::Matrix<double, N, 1> mu = Eigen::Matrix<double, N, 1>::Zero();  ///< multipliers of W (w)
+
   HouseholderQr<N, N> wqr;                ///< QR of Y_W' (r x w), also Y_L'
   HouseholderQr<N, kMaxRows> bqr;         ///< pivoted QR of B' (p x M) / At' (r x M)
   HouseholderQr<kMaxRows, N> lsqr;        ///< QR of the rank-deficient least-squares stage (M x rank)
