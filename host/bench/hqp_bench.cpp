@@ -271,6 +271,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::printf("warm set: %zu problems from %s\n", seq.size(), seq_in.c_str());
+    warm_name = "warm-file";
   } else if (!synthetic && !scenario.empty()) {
 #if defined(WBL_HQP_BENCH_SCENARIO)
     std::string err;

@@ -247,6 +247,35 @@ TEST(Hqp, ProjectInstanceSatisfiesLexicographicKktOnRandomProblemsOfEveryFamily)
   }
 }
 
+TEST(Hqp, WarmStartFromASaturatedAnswerHoldingMoreBoundsThanLevel2FreedomStaysOptimal) {
+  // A saturated answer holds 6-10 bounds; warm-starting an unrelated problem from it gives level 2 more held rows
+  // than its freedom (r = 4), so the range-space step must hand over to the nullspace path, which drops the
+  // dependent rows. Every answer must still pass the KKT oracle and match the cold solve's objectives.
+  using wbl::hqp::testing::Family;
+  wbl::hqp::testing::Generator gen(kSeed + 9);
+  WholeBodyHqp warm;
+  WholeBodyHqp cold;
+  Settings st;
+  st.warm_start = false;
+  ASSERT_EQ(cold.configure(st), Status::kOk);
+  int warm_started = 0;
+  for (int k = 0; k < 400; ++k) {
+    const auto sat = gen.next(Family::kSaturated);
+    WholeBodyHqpResult r;
+    ASSERT_EQ(warm.solve(sat.p, r), Status::kOk);
+    const auto next = gen.next(k % 2 == 0 ? Family::kReachable : Family::kSaturated);
+    WholeBodyHqpResult rw, rc;
+    ASSERT_EQ(warm.solve(next.p, rw), Status::kOk);
+    ASSERT_EQ(cold.solve(next.p, rc), Status::kOk);
+    warm_started += rw.flags.warm_started ? 1 : 0;
+    ASSERT_EQ(rw.outcome, Outcome::kOptimal) << k;
+    EXPECT_LE(wbl::hqp::testing::check_kkt(next.p, rw.x, true).worst(), 1e-9) << k;
+    EXPECT_NEAR(rw.objective[0], rc.objective[0], 1e-9 * (1.0 + rc.objective[0])) << k;
+    EXPECT_NEAR(rw.objective[1], rc.objective[1], 1e-7 * (1.0 + rc.objective[1])) << k;
+  }
+  EXPECT_EQ(warm_started, 400);
+}
+
 TEST(Hqp, SaturatedLevel1KeepsLevel2WellPosed) {
   // With >= 5 bounds locked by an unreachable level 0, re-imposing J x = J x0* would leave a point or an
   // (numerically) infeasible set; carrying the locked bounds + nullspace keeps level 1 solvable: every solve is

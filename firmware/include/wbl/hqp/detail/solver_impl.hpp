@@ -22,10 +22,11 @@
 namespace wbl::hqp {
 namespace detail {
 
-/// No NaN or Inf in m: x - x is 0 for every finite x and NaN otherwise (one vectorised pass, no branches per entry).
+/// No NaN or Inf in m: x * 0 is 0 for every finite x and NaN otherwise, and NaN survives the sum (one vectorised
+/// multiply-add pass, no per-entry branches, no boolean reduction).
 template <typename M>
 [[nodiscard]] inline bool all_finite(const M& m) noexcept {
-  return ((m.array() - m.array()) == 0.0).all();
+  return (m.array() * 0.0).sum() == 0.0;
 }
 
 [[nodiscard]] inline double dmax(double a, double b) noexcept { return a > b ? a : b; }  // no libm call
@@ -47,7 +48,11 @@ inline void remove_from_w(State& s, int var) noexcept {
   int k = 0;
   for (int j = 0; j < s.w_count; ++j) {
     const int v = s.w_list[static_cast<std::size_t>(j)];
-    if (v != var) s.w_list[static_cast<std::size_t>(k++)] = v;
+    if (v != var) {
+      s.w_list[static_cast<std::size_t>(k++)] = v;
+    } else if (j < s.vv_rows) {
+      s.vv_rows = j;  // the range-space factor's rows before the removed one stay valid
+    }
   }
   s.w_count = k;
   s.in_w[static_cast<std::size_t>(var)] = false;
@@ -128,11 +133,12 @@ template <int M, typename State>
 inline void residual(State& s, const Eigen::Matrix<double, M, State::kN>* a,
                      const Eigen::Matrix<double, M, 1>& b) noexcept {
   if (a != nullptr) {
-    s.resid.template head<M>().noalias() = (*a) * s.x;
+    Eigen::Matrix<double, M, 1> acc = a->col(0) * s.x.coeff(0) - b;  // column axpys in registers: no GEMV call
+    for (int k = 1; k < State::kN; ++k) acc += a->col(k) * s.x.coeff(k);
+    s.resid.template head<M>() = acc;
   } else if constexpr (M == State::kN) {
-    s.resid.template head<M>() = s.x;
+    s.resid.template head<M>() = s.x - b;
   }
-  s.resid.template head<M>() -= b;
 }
 
 /// Free coordinates P = null(Y_W) for the current working set (drops W rows that are dependent in Z: the accepted
@@ -319,43 +325,61 @@ template <int M, typename State>
   const int w = s.w_count;
   for (int j = 0; j < r; ++j)
     s.yv.coeffRef(j) = s.at.col(j).template head<M>().dot(s.resid.template head<M>());
-  // forward substitution with L: y = L^-1 g, and V = L^-1 Y_W' column by column
+  // forward substitution with L: y = L^-1 g
   for (int i = 0; i < r; ++i) {
     double v = s.yv.coeff(i);
     for (int k = 0; k < i; ++k) v -= s.hl.coeff(i, k) * s.yv.coeff(k);
     s.yv.coeffRef(i) = v / s.hl.coeff(i, i);
   }
-  for (int c = 0; c < w; ++c) {
-    const int var = s.w_list[static_cast<std::size_t>(c)];
-    const int uv = s.z_selection ? s.u_of[static_cast<std::size_t>(var)] : -1;
-    for (int i = 0; i < r; ++i) {
-      double v = s.z_selection ? (i == uv ? 1.0 : 0.0) : s.z.coeff(var, i);
-      for (int k = 0; k < i; ++k) v -= s.hl.coeff(i, k) * s.vm.coeff(k, c);
-      s.vm.coeffRef(i, c) = v / s.hl.coeff(i, i);
-    }
-  }
   if (w > 0) {
     if (w > r) return false;  // more held rows than freedom: some are dependent
-    for (int j = 0; j < w; ++j) {
-      for (int i = j; i < w; ++i) {
-        double v = 0.0;
-        for (int k = 0; k < r; ++k) v += s.vm.coeff(k, i) * s.vm.coeff(k, j);
-        s.vv.coeffRef(i, j) = v;
+    // New rows of W (appended since the last step): V column v = L^-1 (row `var` of Z)' and the next row of the
+    // Cholesky factor of V'V. A row whose part orthogonal to the earlier ones is below 1e-5 of its norm is dependent.
+    for (int c = s.vv_rows; c < w; ++c) {
+      const int var = s.w_list[static_cast<std::size_t>(c)];
+      const auto uvar = static_cast<std::size_t>(var);
+      if (!s.v_valid[uvar]) {
+        const int uv = s.z_selection ? s.u_of[uvar] : -1;
+        for (int i = 0; i < r; ++i) {
+          double v = s.z_selection ? (i == uv ? 1.0 : 0.0) : s.z.coeff(var, i);
+          for (int k = 0; k < i; ++k) v -= s.hl.coeff(i, k) * s.vm.coeff(k, var);
+          s.vm.coeffRef(i, var) = v / s.hl.coeff(i, i);
+        }
+        s.v_valid[uvar] = true;
       }
-      double t = 0.0;
-      for (int k = 0; k < r; ++k) t -= s.vm.coeff(k, j) * s.yv.coeff(k);
-      s.mu.coeffRef(j) = t;
+      double dd = 0.0;
+      for (int k = 0; k < r; ++k) dd += s.vm.coeff(k, var) * s.vm.coeff(k, var);
+      const double diag0 = dd;
+      for (int j = 0; j < c; ++j) {
+        const int vj = s.w_list[static_cast<std::size_t>(j)];
+        double v = 0.0;
+        for (int k = 0; k < r; ++k) v += s.vm.coeff(k, var) * s.vm.coeff(k, vj);
+        for (int k = 0; k < j; ++k) v -= s.vv.coeff(c, k) * s.vv.coeff(j, k);
+        v /= s.vv.coeff(j, j);
+        s.vv.coeffRef(c, j) = v;
+        dd -= v * v;
+      }
+      if (!(dd > 1e-10 * diag0)) return false;
+      s.vv.coeffRef(c, c) = std::sqrt(dd);
+      s.vv_rows = c + 1;
     }
-    if (!cholesky(s.vv, w, 1e-10)) return false;
+    // (V'V) mu = -V'y
+    for (int c = 0; c < w; ++c) {
+      const int var = s.w_list[static_cast<std::size_t>(c)];
+      double t = 0.0;
+      for (int k = 0; k < r; ++k) t -= s.vm.coeff(k, var) * s.yv.coeff(k);
+      s.mu.coeffRef(c) = t;
+    }
     cholesky_solve(s.vv, w, s.mu);
     for (int c = 0; c < w; ++c) {
       const auto var = static_cast<std::size_t>(s.w_list[static_cast<std::size_t>(c)]);
       s.lambda[var] = static_cast<double>(s.side[var]) * s.mu.coeff(c);
     }
-    for (int i = 0; i < r; ++i) {
-      double v = s.yv.coeff(i);
-      for (int c = 0; c < w; ++c) v += s.vm.coeff(i, c) * s.mu.coeff(c);
-      s.yv.coeffRef(i) = v;
+    // y + V mu
+    for (int c = 0; c < w; ++c) {
+      const int var = s.w_list[static_cast<std::size_t>(c)];
+      const double m = s.mu.coeff(c);
+      for (int i = 0; i < r; ++i) s.yv.coeffRef(i) += s.vm.coeff(i, var) * m;
     }
   }
   // back substitution with L': du = -L'^-1 (y + V mu)
@@ -373,30 +397,39 @@ template <int M, typename State>
   return true;
 }
 
+
 /// Z <- Z * basis, basis = columns [c0, c0 + n) of the leading r x r block of Q of `qr` (Q applied to unit vectors).
 template <typename State, typename Qr>
 inline void shrink_z(State& s, const Qr& qr, int c0, int n) noexcept {
   constexpr int N = State::kN;
-  // basis (r x n) in pm, then Z_new = Z basis into z (via du as row scratch)
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < s.r; ++i) s.pm.coeffRef(i, j) = i == c0 + j ? 1.0 : 0.0;
-    auto col = s.pm.col(j);
-    qr.apply_q(col);
-  }
+  using Vec = Eigen::Matrix<double, N, 1>;
   if (s.z_selection) {
-    s.z.setZero();
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < s.r; ++k) s.z.coeffRef(s.z_sel[static_cast<std::size_t>(k)], j) = s.pm.coeff(k, j);
-    s.z_selection = false;
-  } else {
-    for (int i = 0; i < N; ++i) {
-      for (int k = 0; k < s.r; ++k) s.du.coeffRef(k) = s.z.coeff(i, k);
-      for (int j = 0; j < n; ++j) {
-        double v = 0.0;
-        for (int k = 0; k < s.r; ++k) v += s.du.coeff(k) * s.pm.coeff(k, j);
-        s.z.coeffRef(i, j) = v;
+    // Z_new = S basis: the basis columns scattered to the selected rows (in place when nothing is locked: S = I)
+    const bool identity = s.r == N;
+    if (!identity) s.z.setZero();
+    for (int j = 0; j < n; ++j) {
+      Vec v = Vec::Zero();
+      v.coeffRef(c0 + j) = 1.0;
+      qr.apply_q(v);
+      if (identity) {
+        s.z.col(j) = v;
+      } else {
+        for (int k = 0; k < s.r; ++k) s.z.coeffRef(s.z_sel[static_cast<std::size_t>(k)], j) = v.coeff(k);
       }
     }
+    s.z_selection = false;
+  } else {
+    // Z_new = Z basis as column axpys (fixed-length columns), built aside: Z is read while it is replaced
+    Eigen::Matrix<double, N, N> zn;
+    for (int j = 0; j < n; ++j) {
+      Vec v = Vec::Zero();
+      v.coeffRef(c0 + j) = 1.0;
+      qr.apply_q(v);
+      Vec col = s.z.col(0) * v.coeff(0);
+      for (int k = 1; k < s.r; ++k) col += s.z.col(k) * v.coeff(k);
+      zn.col(j) = col;
+    }
+    for (int j = 0; j < n; ++j) s.z.col(j) = zn.col(j);
   }
   s.r = n;
 }
@@ -432,6 +465,8 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
         s.at.template topRows<M>().lazyProduct(s.at.template topRows<M>().transpose());  // columns >= r are zero
   }
   s.range_space = s.r <= M && factor_range_space<M>(s);
+  s.vv_rows = 0;
+  s.v_valid.fill(false);
 
   for (;;) {
     if (s.iterations >= cfg.max_iterations) {
@@ -441,6 +476,7 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
     ++s.iterations;
     const bool range_step = s.range_space && range_space_step<M>(s);
     if (!range_step) {
+      s.vv_rows = 0;  // build_directions may drop rows of W
       build_directions(s);
       compute_step<M>(s, cfg.rank_tolerance);
     }
@@ -593,13 +629,9 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
 template <int M, int N>
 [[nodiscard]] inline double objective(const Eigen::Matrix<double, M, N>& a, const Eigen::Matrix<double, M, 1>& b,
                                       const Eigen::Matrix<double, N, 1>& x) noexcept {
-  double f = 0.0;
-  for (int i = 0; i < M; ++i) {
-    double v = -b.coeff(i);
-    for (int k = 0; k < N; ++k) v += a.coeff(i, k) * x.coeff(k);
-    f += v * v;
-  }
-  return f;
+  Eigen::Matrix<double, M, 1> acc = a.col(0) * x.coeff(0) - b;
+  for (int k = 1; k < N; ++k) acc += a.col(k) * x.coeff(k);
+  return acc.squaredNorm();
 }
 
 }  // namespace detail

@@ -58,8 +58,13 @@ struct SolverState {
   /// V = L^-1 Y_W' (r x w) and the w x w Cholesky of V'V give the step and the multipliers together.
   bool range_space = false;
   Eigen::Matrix<double, N, N> hl = Eigen::Matrix<double, N, N>::Zero();  ///< L (lower) of H = At'At
-  Eigen::Matrix<double, N, N> vm = Eigen::Matrix<double, N, N>::Zero();  ///< V = L^-1 Y_W' (r x w)
-  Eigen::Matrix<double, N, N> vv = Eigen::Matrix<double, N, N>::Zero();  ///< V'V (w x w), Cholesky in place
+  /// V = L^-1 Y_W' by variable: column `var` (r entries) is valid while v_valid[var] (reset at each level start).
+  Eigen::Matrix<double, N, N> vm = Eigen::Matrix<double, N, N>::Zero();
+  std::array<bool, N> v_valid{};
+  /// Cholesky factor of V'V in working-set order (row c <-> w_list[c]). Rows [0, vv_rows) are valid: appending to W
+  /// keeps them, removing position c keeps rows [0, c).
+  Eigen::Matrix<double, N, N> vv = Eigen::Matrix<double, N, N>::Zero();
+  int vv_rows = 0;
   Eigen::Matrix<double, N, 1> yv = Eigen::Matrix<double, N, 1>::Zero();  ///< y = L^-1 At' resid (r)
   Eigen::Matrix<double, N, 1> mu = Eigen::Matrix<double, N, 1>::Zero();  ///< multipliers of W (w)
 
