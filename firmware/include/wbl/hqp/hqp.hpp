@@ -11,7 +11,8 @@
 /// multiplier) become fixed, and (b) the remaining freedom is the nullspace of A_k within the previous freedom. The
 /// level's residual is kept as it is: an unreachable (saturated) level never turns into an infeasible equality
 /// (hqp.md §1, §4.5). Algorithm: primal active set on the box, one orthonormal nullspace basis per level,
-/// hand-written Householder QR (no Eigen decompositions, no heap, no exceptions). See hqp_impl.hpp.
+/// hand-written Householder QR (no Eigen decompositions, no heap, no exceptions); a level whose A Z has full column
+/// rank (the usual level 2) takes its steps by the range-space method instead. See detail/solver_impl.hpp.
 ///
 /// Project instance: WholeBodyHqp (x = joint velocities dq [rad/s | m/s], 10 variables; level 0 = 6-row CLIK,
 /// level 1 = 10-row base tracking + arm posture).

@@ -12,6 +12,9 @@
 ///    QR when the level is unreachable in the current face), then the usual ratio test against the other bounds.
 ///  * After a full step: multipliers of W from Z' g = Z_W' mu (g the level gradient); release the most negative one
 ///    (below -dual_tolerance * scale) or stop.
+///  * Range-space path: when A Z (M x r) has full column rank, H = (AZ)'(AZ) is factored once for the level and each
+///    step comes with its multipliers from the w x w system of the held rows (its Cholesky grows with W); the
+///    nullspace path above takes over for an iteration whose held rows are dependent.
 ///  * Level end: bounds with multiplier > lock_tolerance * scale are locked (fixed for all lower levels); the rest
 ///    of W stays as the start working set of the next level; Z <- Z null([Z_L; A Z]). The level's residual is left
 ///    as it is, so an unreachable level never becomes an (infeasible) equality.
