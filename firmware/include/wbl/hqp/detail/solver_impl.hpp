@@ -34,7 +34,6 @@ template <typename M>
 
 [[nodiscard]] inline double dmax(double a, double b) noexcept { return a > b ? a : b; }  // no libm call
 [[nodiscard]] inline double dmin(double a, double b) noexcept { return a < b ? a : b; }
-[[nodiscard]] inline double dabs(double a) noexcept { return a < 0.0 ? -a : a; }
 
 /// Holds `var` at its bound `side` (-1 lower, +1 upper): x_var on the bound, var appended to the working set.
 template <typename State>
@@ -86,19 +85,41 @@ template <typename G>
   return true;
 }
 
-/// Solves (L L') y = c in place.
+/// c <- L^-1 c in place (forward substitution with the lower factor in g).
 template <typename G, typename V>
-inline void cholesky_solve(const G& g, int n, V& c) noexcept {
+inline void cholesky_forward(const G& g, int n, V& c) noexcept {
   for (int i = 0; i < n; ++i) {
     double v = c.coeff(i);
     for (int k = 0; k < i; ++k) v -= g.coeff(i, k) * c.coeff(k);
     c.coeffRef(i) = v / g.coeff(i, i);
   }
+}
+
+/// c <- L'^-1 c in place (back substitution with the lower factor in g).
+template <typename G, typename V>
+inline void cholesky_backward(const G& g, int n, V& c) noexcept {
   for (int i = n - 1; i >= 0; --i) {
     double v = c.coeff(i);
     for (int k = i + 1; k < n; ++k) v -= g.coeff(k, i) * c.coeff(k);
     c.coeffRef(i) = v / g.coeff(i, i);
   }
+}
+
+/// Solves (L L') y = c in place.
+template <typename G, typename V>
+inline void cholesky_solve(const G& g, int n, V& c) noexcept {
+  cholesky_forward(g, n, c);
+  cholesky_backward(g, n, c);
+}
+
+/// g <- lower Cholesky factor of At'At (r x r). True iff At (M x r) has full column rank with cond(At) <~ 1e5 (pivot
+/// floor 1e-10 of the largest diagonal, as in compute_step's normal equations).
+template <int M, typename State, typename G>
+[[nodiscard]] inline bool factor_at_gram(const State& s, G& g) noexcept {
+  for (int j = 0; j < s.r; ++j)
+    for (int i = j; i < s.r; ++i)
+      g.coeffRef(i, j) = s.at.col(i).template head<M>().dot(s.at.col(j).template head<M>());
+  return cholesky(g, s.r, 1e-10);
 }
 
 /// At = A Z (M x r) for the level; a == nullptr: identity level (At = Z).
@@ -269,14 +290,14 @@ inline void compute_step(State& s, double rank_tol) noexcept {
       s.step.coeffRef(s.z_sel[static_cast<std::size_t>(s.p_idx[static_cast<std::size_t>(j)])]) = s.sv.coeff(j);
     return;
   }
-  for (int k = 0; k < s.r; ++k) {
-    if (p == s.r) {  // P = I
-      s.du.coeffRef(k) = s.sv.coeff(k);
-      continue;
+  if (p == s.r) {  // P = I
+    s.du = s.sv;
+  } else {
+    for (int k = 0; k < s.r; ++k) {
+      double v = 0.0;
+      for (int j = 0; j < p; ++j) v += s.pm.coeff(k, j) * s.sv.coeff(j);
+      s.du.coeffRef(k) = v;
     }
-    double v = 0.0;
-    for (int j = 0; j < p; ++j) v += s.pm.coeff(k, j) * s.sv.coeff(j);
-    s.du.coeffRef(k) = v;
   }
   for (int k = 0; k < s.r; ++k) s.step.noalias() += s.z.col(k) * s.du.coeff(k);
 }
@@ -303,19 +324,6 @@ inline void compute_multipliers(State& s) noexcept {
   }
 }
 
-/// Range-space setup for a level whose At (M x r, r <= M) has full column rank: L L' = H = At'At, factored once for
-/// the whole level (the working set changes only the small w x w system below). False (rank-deficient or badly
-/// conditioned At, same pivot floor as compute_step's Cholesky) leaves the level on the nullspace path.
-template <int M, typename State>
-[[nodiscard]] inline bool factor_range_space(State& s) noexcept {
-  const int r = s.r;
-  for (int j = 0; j < r; ++j)
-    for (int i = j; i < r; ++i) {
-      s.hl.coeffRef(i, j) = s.at.col(i).template head<M>().dot(s.at.col(j).template head<M>());
-    }
-  return cholesky(s.hl, r, 1e-10);
-}
-
 /// Range-space step: d = argmin ||At d + resid|| subject to Y_W d = 0 (Y_W: the rows of Z of the held variables)
 /// from the KKT system H d + g + Y_W' mu = 0, g = At' resid:
 ///   V = L^-1 Y_W',  y = L^-1 g,  (V'V) mu = -V'y,  d = -L'^-1 (y + V mu);  step = Z d.
@@ -328,12 +336,7 @@ template <int M, typename State>
   const int w = s.w_count;
   for (int j = 0; j < r; ++j)
     s.yv.coeffRef(j) = s.at.col(j).template head<M>().dot(s.resid.template head<M>());
-  // forward substitution with L: y = L^-1 g
-  for (int i = 0; i < r; ++i) {
-    double v = s.yv.coeff(i);
-    for (int k = 0; k < i; ++k) v -= s.hl.coeff(i, k) * s.yv.coeff(k);
-    s.yv.coeffRef(i) = v / s.hl.coeff(i, i);
-  }
+  cholesky_forward(s.hl, r, s.yv);  // y = L^-1 g
   if (w > 0) {
     if (w > r) return false;  // more held rows than freedom: some are dependent
     // New rows of W (appended since the last step): V column v = L^-1 (row `var` of Z)' and the next row of the
@@ -342,12 +345,14 @@ template <int M, typename State>
       const int var = s.w_list[static_cast<std::size_t>(c)];
       const auto uvar = static_cast<std::size_t>(var);
       if (!s.v_valid[uvar]) {
-        const int uv = s.z_selection ? s.u_of[uvar] : -1;
-        for (int i = 0; i < r; ++i) {
-          double v = s.z_selection ? (i == uv ? 1.0 : 0.0) : s.z.coeff(var, i);
-          for (int k = 0; k < i; ++k) v -= s.hl.coeff(i, k) * s.vm.coeff(k, var);
-          s.vm.coeffRef(i, var) = v / s.hl.coeff(i, i);
+        auto v = s.vm.col(var);
+        if (s.z_selection) {
+          v.setZero();
+          v.coeffRef(s.u_of[uvar]) = 1.0;
+        } else {
+          v = s.z.row(var).transpose();
         }
+        cholesky_forward(s.hl, r, v);
         s.v_valid[uvar] = true;
       }
       double dd = 0.0;
@@ -385,12 +390,8 @@ template <int M, typename State>
       for (int i = 0; i < r; ++i) s.yv.coeffRef(i) += s.vm.coeff(i, var) * m;
     }
   }
-  // back substitution with L': du = -L'^-1 (y + V mu)
-  for (int i = r - 1; i >= 0; --i) {
-    double v = s.yv.coeff(i);
-    for (int k = i + 1; k < r; ++k) v -= s.hl.coeff(k, i) * s.du.coeff(k);
-    s.du.coeffRef(i) = v / s.hl.coeff(i, i);
-  }
+  s.du = s.yv;
+  cholesky_backward(s.hl, r, s.du);  // du = L'^-1 (y + V mu); the step is -Z du
   s.step.setZero();
   if (s.z_selection) {
     for (int j = 0; j < r; ++j) s.step.coeffRef(s.z_sel[static_cast<std::size_t>(j)]) = -s.du.coeff(j);
@@ -399,7 +400,6 @@ template <int M, typename State>
   for (int k = 0; k < r; ++k) s.step.noalias() -= s.z.col(k) * s.du.coeff(k);
   return true;
 }
-
 
 /// Z <- Z * basis, basis = columns [c0, c0 + n) of the leading r x r block of Q of `qr` (Q applied to unit vectors).
 template <typename State, typename Qr>
@@ -437,16 +437,6 @@ inline void shrink_z(State& s, const Qr& qr, int c0, int n) noexcept {
   s.r = n;
 }
 
-/// True when At (M x r) has full column rank: a Cholesky of At'At with a relative pivot floor proves it cheaply.
-template <int M, typename State>
-[[nodiscard]] inline bool at_has_full_column_rank(State& s) noexcept {
-  for (int j = 0; j < s.r; ++j)
-    for (int i = j; i < s.r; ++i) {
-      s.gm.coeffRef(i, j) = s.at.col(i).template head<M>().dot(s.at.col(j).template head<M>());
-    }
-  return cholesky(s.gm, s.r, 1e-10);
-}
-
 /// Solves one level. `a == nullptr` is the identity (tie-break) level with target b. update_z: lock and shrink Z.
 template <int M, typename State>
 inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double, M, State::kN>* a,
@@ -467,7 +457,8 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
     s.g0.template topLeftCorner<M, M>().noalias() =
         s.at.template topRows<M>().lazyProduct(s.at.template topRows<M>().transpose());  // columns >= r are zero
   }
-  s.range_space = s.r <= M && factor_range_space<M>(s);
+  // Range-space setup: L L' = H = At'At once for the whole level (W changes only the small w x w system).
+  s.range_space = s.r <= M && factor_at_gram<M>(s, s.hl);
   s.vv_rows = 0;
   s.v_valid.fill(false);
 
@@ -588,7 +579,7 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
   }
   // At with full column rank leaves no freedom for any lower level, whatever is locked: prove it before paying for
   // a basis shrink (the usual end of the last task level).
-  if (s.range_space || (s.r <= M && at_has_full_column_rank<M>(s))) {
+  if (s.range_space || (s.r <= M && factor_at_gram<M>(s, s.gm))) {
     s.r = 0;
     return;
   }
@@ -611,7 +602,7 @@ inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double,
     }
   }
   if (s.r == 0) return;
-  if (nl > 0 && s.r <= M && at_has_full_column_rank<M>(s)) {
+  if (nl > 0 && s.r <= M && factor_at_gram<M>(s, s.gm)) {
     s.r = 0;
     return;
   }
