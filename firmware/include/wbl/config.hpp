@@ -37,4 +37,12 @@ inline constexpr int kKmpMaxViaEditsPerUpdate = 4;  ///< via edits committed ato
 /// Task goals a ReactiveReference holds at once: the T-KMP via buffer minus the start via and the continuity anchor.
 inline constexpr int kReactiveGoalCapacity = kTkmpViaCapacity - 2;
 
+// ---- World (static obstacle map: tables, walls) ------------------------------------------------------------------
+inline constexpr int kObstacleCapacity = 16;  ///< axis-aligned boxes in one wbl::world::ObstacleMap
+
+// ---- HQP collision rows (velocity dampers above the CLIK level) ------------------------------------------------
+/// General inequality rows C dq <= d at the highest HQP priority: base footprint vs obstacles, hand points vs
+/// table tops. Rows beyond this many (the farthest obstacles) are dropped by the row builder.
+inline constexpr int kHqpMaxInequalityRows = 16;
+
 }  // namespace wbl

@@ -1,0 +1,1 @@
+wbl_firmware_component(world DEPS core)
