@@ -205,18 +205,19 @@ int cmd_bench(int argc, char** argv) {
     static kmp::Mkmp mkmp;
     auto model = std::make_unique<sim::run::ModelData>();
     const bool have_model = sim::run::load_model(sim::run::default_model_path(), *model, &error) &&
-                            ok(tkmp.init(model->tkmp_config, model->tkmp_reference, model->tkmp_prior)) &&
-                            ok(mkmp.init(model->mkmp_config, model->mkmp_reference, model->mkmp_prior));
+                            ok(tkmp.init(kmp::KmpConfig{model->image.tkmp_hyper}, model->image.tkmp)) &&
+                            ok(mkmp.init(kmp::KmpConfig{model->image.mkmp_hyper}, model->image.mkmp,
+                                         model->image.mkmp_prior));
     kmp::Tkmp& tk = have_model ? tkmp : rt::budget::synthetic_tkmp();
     const kmp::Mkmp& mk = have_model ? mkmp : rt::budget::synthetic_mkmp();
-    model_n = have_model ? model->tkmp_reference.count : 100;
+    model_n = have_model ? model->image.tkmp.count : 100;
     kmp::ReactiveReference ref;
     const double t0 = tk.input_min()(0), t1 = tk.input_max()(0);
     ReferenceSample s0;
     if (ok(ref.init(kmp::ReactiveReference::Config{}, tk, mk)) && ok(ref.sample(t0, s0)) &&
         ok(ref.start(t0, s0.ee_position, s0.base_pose))) {
       const int reps = quick ? 100 : 400;
-      const Vec3 pick = have_model ? model->pick_position : Vec3(2.2, 0.9, 0.85);
+      const Vec3 pick = have_model ? model->image.task.pick_position : Vec3(2.2, 0.9, 0.85);
       for (int i = 0; i < reps; ++i) {
         const double t_now = t0 + (t1 - t0) * (0.05 + 0.5 * (i % 50) / 50.0);
         kmp::Goal g;
@@ -225,7 +226,7 @@ int cmd_bench(int argc, char** argv) {
         g.t_via = std::min(t1, t_now + 0.3 * (t1 - t0));
         if (have_model && i % 2 == 0) {
           g.velocity = kmp::GoalVelocity::kGiven;
-          g.ee_velocity = model->contact_velocity;
+          g.ee_velocity = model->image.task.contact_velocity;
         }
         const auto a = Clock::now();
         const Status st = ref.set_goal(t_now, g);

@@ -12,7 +12,9 @@
 #include "wbl/sim/run/report.hpp"
 #include "wbl/sim/run/runner.hpp"
 #ifdef WBL_HAVE_SOCKETCAN
-#include "wbl/gateway/can_hal.hpp"
+#include <csignal>
+
+#include "wbl/robot/robot_run.hpp"
 #endif
 
 namespace wbl::cli {
@@ -21,14 +23,15 @@ namespace {
 void run_usage(std::FILE* f) {
   std::fprintf(f,
                "usage: wbl run <scenario> [--model FILE] [--out DIR] [--quiet] [--hal sim|socketcan --iface IF "
-               "[--lockstep]]\n\n"
+               "[--lockstep] [--async-update]]\n\n"
                "  <scenario>     a scenario file, or the name of a shipped one (wbl scenarios)\n"
                "  --model FILE   learned model file (default: the scenario's `model`, else %s)\n"
                "  --out DIR      output folder (default: out/<scenario name>)\n"
                "  --quiet        no progress line, no summary on stdout\n"
                "  --hal socketcan --iface IF   drive the gateway (or `wbl gateway --iface IF`) over CAN instead of\n"
                "                 the in-process simulator (which then runs as the local twin)\n"
-               "  --lockstep     with socketcan: simulated time, tick by tick with `wbl gateway --lockstep`\n\n"
+               "  --lockstep     with socketcan: simulated time, tick by tick with `wbl gateway --lockstep`\n"
+               "  --async-update with socketcan: compute the reactive update on a worker thread\n\n"
                "writes: summary.md, summary.json (RMSE of eq. 9 + checks), log.csv (per tick), overview.svg,\n"
                "        topdown.svg, ee_world.svg, ee_arm_frame.svg, base.svg, ee_velocity.svg\n"
                "exit status: 0 = all checks passed, 1 = a check failed, 2 = bad arguments/files\n",
@@ -57,9 +60,65 @@ void progress_line(double frac, const sim::run::Runner& r, void* user) {
 
 }  // namespace
 
+#ifdef WBL_HAVE_SOCKETCAN
+robot::RobotRun* g_robot = nullptr;
+extern "C" void on_robot_signal(int) {
+  if (g_robot != nullptr) g_robot->request_stop();
+}
+#endif
+
+/// `--hal socketcan`: the skill on the loop runner against the gateway (or its emulator) over CAN.
+int run_on_robot(const sim::Scenario& sc, const sim::run::ModelData& model, const std::string& iface, bool lockstep,
+                 bool async_update, const std::string& out_dir, bool quiet) {
+#ifdef WBL_HAVE_SOCKETCAN
+  auto run = std::make_unique<robot::RobotRun>();
+  robot::RobotRunOptions opt;
+  opt.iface = iface;
+  opt.lockstep = lockstep;
+  opt.async_update = async_update;
+  std::string err;
+  if (!run->setup(sc, model, opt, &err)) {
+    std::fprintf(stderr, "wbl run: setup failed: %s\n", err.c_str());
+    return 2;
+  }
+  g_robot = run.get();
+  std::signal(SIGINT, on_robot_signal);
+  std::signal(SIGTERM, on_robot_signal);
+  const std::clock_t cpu0 = std::clock();
+  const auto wall0 = std::chrono::steady_clock::now();
+  const rt::RunExit exit = run->run();
+  g_robot = nullptr;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  const sim::run::RunRecord rec = run->record();
+  const sim::run::Summary s = sim::run::summarize(rec);
+  std::vector<std::string> files;
+  if (!sim::run::write_report(rec, s, out_dir, &files, &err)) {
+    std::fprintf(stderr, "wbl run: %s\n", err.c_str());
+    return 2;
+  }
+  if (!quiet) {
+    const rt::RunStats& ls = run->loop_stats();
+    std::printf("  %s over %s: %lld ticks in %.2f s wall / %.2f s CPU, loop exit: %s, overruns %lld, missed "
+                "periods %lld\n  %s\n  log hash %s\n",
+                sc.name.c_str(), rec.world.c_str(), static_cast<long long>(ls.ticks), wall, cpu, rt::to_string(exit),
+                static_cast<long long>(ls.overruns), static_cast<long long>(ls.missed_periods),
+                run->link_summary().c_str(), s.log_hash.c_str());
+    std::printf("\n  result: %s\n", s.success() ? "PASS (all checks)" : "FAIL");
+    for (const auto& f : s.failures) std::printf("    - %s\n", f.c_str());
+    std::printf("\n  summary: %s/summary.md\n", out_dir.c_str());
+  }
+  return s.success() ? 0 : 1;
+#else
+  (void)sc, (void)model, (void)iface, (void)lockstep, (void)async_update, (void)out_dir, (void)quiet;
+  std::fprintf(stderr, "wbl run: this build has no SocketCAN HAL\n");
+  return 2;
+#endif
+}
+
 int cmd_run(int argc, char** argv) {
   std::string scenario_arg, model_arg, out_arg, hal_arg = "sim", iface_arg;
-  bool quiet = false, lockstep = false;
+  bool quiet = false, lockstep = false, async_update = false;
   for (int i = 1; i < argc; ++i) {
     const char* a = argv[i];
     if (std::strcmp(a, "--help") == 0 || std::strcmp(a, "-h") == 0) {
@@ -75,6 +134,8 @@ int cmd_run(int argc, char** argv) {
       iface_arg = argv[++i];
     } else if (std::strcmp(a, "--lockstep") == 0) {
       lockstep = true;
+    } else if (std::strcmp(a, "--async-update") == 0) {
+      async_update = true;
     } else if (a[0] == '-') {
       std::fprintf(stderr, "wbl run: unknown or incomplete option '%s'\n\n", a);
       run_usage(stderr);
@@ -111,52 +172,21 @@ int cmd_run(int argc, char** argv) {
                 sc.name.c_str(), sc.file.c_str(), model_path.c_str(), sc.duration, sc.moves.size(), out_dir.c_str());
     std::fflush(stdout);
   }
+  if (hal_arg == "socketcan") return run_on_robot(sc, *model, iface_arg, lockstep, async_update, out_dir, quiet);
   auto runner = std::make_unique<sim::run::Runner>();
   sim::run::RunOptions run_opts{};
-#ifdef WBL_HAVE_SOCKETCAN
-  // --hal socketcan: the plant is the gateway (or its emulator) on a CAN interface; the simulator is the local twin.
-  std::unique_ptr<gateway::CanHal> can;
-  if (hal_arg == "socketcan") {
-    can = gateway::open_can_hal(iface_arg, lockstep, runner->sim().clock(), 10.0, &err);
-    if (!can) {
-      std::fprintf(stderr, "wbl run: %s\n", err.c_str());
-      return 2;
-    }
-    run_opts.base_io = &can->client->base();
-    run_opts.arm_io = &can->client->arm();
-  }
-#else
-  if (hal_arg == "socketcan") {
-    std::fprintf(stderr, "wbl run: this build has no SocketCAN HAL\n");
-    return 2;
-  }
-#endif
   if (!runner->setup(sc, *model, run_opts, &err)) {
     std::fprintf(stderr, "wbl run: setup failed: %s\n", err.c_str());
     return 2;
   }
+  if (!quiet && !runner->overrides().empty()) {
+    std::printf("  skill overrides:");
+    for (const auto& o : runner->overrides()) std::printf(" %s;", o.c_str());
+    std::printf("\n");
+  }
   Progress prog{std::chrono::steady_clock::now(), sc.duration};
   const std::clock_t cpu0 = std::clock();
-#ifdef WBL_HAVE_SOCKETCAN
-  if (can && !can->lockstep) {  // real time: one tick per 1 ms of CLOCK_MONOTONIC
-    gateway::Pacer pace(1000);
-    while (!runner->done()) {
-      runner->tick();
-      if (!quiet && (runner->tick_index() % 1000 == 0 || runner->done())) {
-        progress_line(double(runner->tick_index()) / double(runner->tick_count()), *runner, &prog);
-      }
-      pace.wait();
-    }
-  } else {
-    runner->run(quiet ? nullptr : &progress_line, &prog);
-  }
-  if (can) {
-    (void)can->client->request_stop();  // end of the run: the gateway stops the base and holds the arm
-    if (!quiet) std::printf("  %s\n", gateway::describe(*can->client, can->socket).c_str());
-  }
-#else
   runner->run(quiet ? nullptr : &progress_line, &prog);
-#endif
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - prog.start).count();
   const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
   const sim::run::Summary s = sim::run::summarize(*runner);
@@ -178,14 +208,16 @@ int cmd_run(int argc, char** argv) {
     row("base (m, m, rad)", s.rmse_base, p.base);
     std::printf("\n");
     for (const auto& t : s.targets) {
-      std::printf("  target %d (%s) at (%.3f, %.3f, %.3f): EE within %.4f m at t = %.2f s  %s\n", t.move,
-                  t.kind == sim::MoveKind::kPick ? "pick" : "reach", t.target[0], t.target[1], t.target[2],
-                  t.min_distance, t.t_min, t.reached ? "ok" : "NOT REACHED");
+      if (!t.required && t.move == 0) continue;
+      std::printf("  %s %d (%s) at (%.3f, %.3f, %.3f): EE within %.4f m at t = %.2f s  %s\n",
+                  t.move == 0 ? "start object" : "target", t.move, t.pick ? "pick" : "reach", t.target[0], t.target[1],
+                  t.target[2], t.min_distance, t.t_min,
+                  !t.required ? (ok(t.status) ? "(replaced)" : skill::to_string(t.refusal)) : (t.reached ? "ok" : "NOT REACHED"));
     }
     if (s.pick_required) {
-      std::printf("  grasp at t = %.2f s, EE velocity (%.3f, %.3f, %.3f) m/s vs requested (%.3f, %.3f, %.3f): "
-                  "error %.4f m/s\n  placed: %s, place error %.4f m\n",
-                  s.t_grasp, s.grasp_velocity[0], s.grasp_velocity[1], s.grasp_velocity[2], s.requested_velocity[0],
+      std::printf("  grasp at t = %.2f s; EE velocity at the via time (%.3f, %.3f, %.3f) m/s vs requested "
+                  "(%.3f, %.3f, %.3f): error %.4f m/s\n  placed: %s, place error %.4f m\n",
+                  s.t_grasp, s.via_velocity[0], s.via_velocity[1], s.via_velocity[2], s.requested_velocity[0],
                   s.requested_velocity[1], s.requested_velocity[2], s.pick_velocity_error, s.placed ? "yes" : "no",
                   s.place_error_xy);
     }

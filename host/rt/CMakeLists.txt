@@ -8,12 +8,12 @@ target_link_libraries(wbl_rt PUBLIC Threads::Threads)
 
 # wbl::rt_control — the production control tick (HAL + ReactiveReference + Controller) run by the loop runner.
 # Built once the firmware components it wires together exist.
-if(TARGET wbl_fw_kmp AND TARGET wbl_fw_control)
+if(TARGET wbl_fw_skill)
   add_library(wbl_rt_control STATIC control/src/control_tick.cpp control/src/async_reference.cpp
             control/src/synthetic_task.cpp)
   add_library(wbl::rt_control ALIAS wbl_rt_control)
   target_include_directories(wbl_rt_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/control/include)
-  target_link_libraries(wbl_rt_control PUBLIC wbl::rt wbl::fw_kmp wbl::fw_control wbl::fw_kinematics PRIVATE wbl::build_options)
+  target_link_libraries(wbl_rt_control PUBLIC wbl::rt wbl::fw_skill wbl::fw_kmp wbl::fw_control wbl::fw_kinematics PRIVATE wbl::build_options)
 endif()
 
 # wbl_rt_budget — deterministic closed loops to step tick by tick (synthetic task; shipped scenarios through the

@@ -63,7 +63,7 @@ struct Simulator::Physics {
   ContactCounter listener;
   // Core polygons (shrunk by the skin) in body coordinates, for b2Distance and the true-geometry SAT.
   b2PolygonShape base_shape;
-  std::array<b2PolygonShape, kMaxObstacles> obstacle_shapes{};
+  std::array<b2PolygonShape, kObstacleCapacity> obstacle_shapes{};
   int obstacle_count = 0;
   double base_hx = 0.0, base_hy = 0.0;  ///< true half sizes
 };
@@ -84,21 +84,21 @@ Status SimConfig::validate() const noexcept {
   for (int j = 0; j < kArmDof; ++j) {
     if (!(arm_start[j] >= panda::kQMin[j] && arm_start[j] <= panda::kQMax[j])) return Status::kInvalidConfig;
   }
-  if (scene.count < 0 || scene.count > kMaxObstacles) return Status::kInvalidConfig;
-  for (int i = 0; i < scene.count; ++i) {
-    const Box& b = scene.boxes[i];
+  if (world::validate(obstacles) != Status::kOk) return Status::kInvalidConfig;
+  for (int i = 0; i < obstacles.count; ++i) {
+    const world::Obstacle& b = obstacles.boxes[static_cast<std::size_t>(i)];
     if (!(b.x_max - b.x_min > 2 * b2_polygonRadius && b.y_max - b.y_min > 2 * b2_polygonRadius)) {
       return Status::kInvalidConfig;
     }
   }
-  if (!(grasp_tolerance > 0.0 && release_tolerance > 0.0)) return Status::kInvalidConfig;
+  if (!(std::isfinite(capture_tolerance) && capture_tolerance > 0.0)) return Status::kInvalidConfig;
   return Status::kOk;
 }
 
 SimConfig SimConfig::defaults() noexcept {
   SimConfig c{};
   for (int j = 0; j < kArmDof; ++j) c.arm_start[j] = panda::kQReady[j];
-  c.scene = paper_scene();
+  c.obstacles = world::paper_lab();
   return c;
 }
 
@@ -146,9 +146,9 @@ Status Simulator::reset() {
   b2BodyDef gd;
   gd.type = b2_staticBody;
   ph.ground = ph.world.CreateBody(&gd);
-  ph.obstacle_count = cfg_.scene.count;
-  for (int i = 0; i < cfg_.scene.count; ++i) {
-    const Box& b = cfg_.scene.boxes[i];
+  ph.obstacle_count = cfg_.obstacles.count;
+  for (int i = 0; i < cfg_.obstacles.count; ++i) {
+    const world::Obstacle& b = cfg_.obstacles.boxes[static_cast<std::size_t>(i)];
     const float hx = float(0.5 * (b.x_max - b.x_min)) - skin;
     const float hy = float(0.5 * (b.y_max - b.y_min)) - skin;
     const b2Vec2 c(float(0.5 * (b.x_max + b.x_min)), float(0.5 * (b.y_max + b.y_min)));
@@ -197,28 +197,31 @@ Status Simulator::reset() {
   obj_ = ObjectState{};
   obj_.position = cfg_.object_start;
   grasp_offset_.setZero();
-  pick_enabled_ = false;
-  place_.setZero();
-  prev_place_dist_ = 1e9;
+  gripper_closed_ = false;
+  place_sequence_ = 0;
+  observations_.clear();
   contacts_ = ContactStats{};
   arm_limits_ = ArmLimitStats{};
   min_ee_table_height_ = 1e9;
   update_contacts();
   contacts_.begin_contacts = 0;
   update_ee(0.0);
+  // Perception sees the object from the start.
+  move_object(cfg_.object_start);
   return Status::kOk;
 }
 
-void Simulator::move_object(const Vec3& p) noexcept {
-  obj_.grasped = false;
+void Simulator::move_object(const Vec3& p, hal::TargetIntent intent, hal::TimeUs via_time) noexcept {
+  obj_.grasped = false;  // the person takes it out of the hand
   obj_.position = p;
   ++obj_.sequence;
-  prev_place_dist_ = 1e9;
+  observations_.push(make_observation(hal::TargetRole::kObject, obj_.sequence, clock_.now_us(), p[0], p[1], p[2],
+                                      intent, via_time));
 }
 
-void Simulator::set_grasp_plan(bool pick_enabled, const Vec3& place) noexcept {
-  pick_enabled_ = pick_enabled;
-  place_ = place;
+void Simulator::request_place(const Vec3& p, hal::TimeUs via_time) noexcept {
+  observations_.push(make_observation(hal::TargetRole::kPlace, ++place_sequence_, clock_.now_us(), p[0], p[1], p[2],
+                                      hal::TargetIntent::kDefault, via_time));
 }
 
 void Simulator::step() noexcept {
@@ -283,7 +286,7 @@ void Simulator::update_contacts() noexcept {
   for (int i = 0; i < ph.obstacle_count; ++i) {
     // Far obstacles: the box-to-circle gap is a tight enough lower bound and costs a few instructions; the exact
     // b2Distance only runs within 0.5 m (where clearance matters).
-    const Box& ob = cfg_.scene.boxes[i];
+    const world::Obstacle& ob = cfg_.obstacles.boxes[static_cast<std::size_t>(i)];
     const double gx = std::max({ob.x_min - base_pose_[0], 0.0, base_pose_[0] - ob.x_max});
     const double gy = std::max({ob.y_min - base_pose_[1], 0.0, base_pose_[1] - ob.y_max});
     const double coarse = std::sqrt(gx * gx + gy * gy) - radius;
@@ -311,7 +314,7 @@ void Simulator::update_contacts() noexcept {
       for (int k = 0; k < 4; ++k) {
         a[k].Set(float(base_pose_[0] + cb * sx[k] - sb * sy[k]), float(base_pose_[1] + sb * sx[k] + cb * sy[k]));
       }
-      const Box& bx = cfg_.scene.boxes[i];
+      const world::Obstacle& bx = cfg_.obstacles.boxes[static_cast<std::size_t>(i)];
       b[0].Set(float(bx.x_max), float(bx.y_max));
       b[1].Set(float(bx.x_min), float(bx.y_max));
       b[2].Set(float(bx.x_min), float(bx.y_min));
@@ -377,36 +380,30 @@ void Simulator::update_ee(double /*dt*/) noexcept {
   ee_r_ = pose.rotation;
   ee_v_ = jac.topRows<3>() * dq;
   ee_init_ = true;
-  for (int i = 0; i < cfg_.scene.count; ++i) {
-    const Box& b = cfg_.scene.boxes[i];
-    if (b.is_table && ee_p_[0] >= b.x_min && ee_p_[0] <= b.x_max && ee_p_[1] >= b.y_min && ee_p_[1] <= b.y_max) {
+  for (int i = 0; i < cfg_.obstacles.count; ++i) {
+    const world::Obstacle& b = cfg_.obstacles.boxes[static_cast<std::size_t>(i)];
+    if (b.kind == world::ObstacleKind::kTable && ee_p_[0] >= b.x_min && ee_p_[0] <= b.x_max && ee_p_[1] >= b.y_min && ee_p_[1] <= b.y_max) {
       min_ee_table_height_ = std::min(min_ee_table_height_, ee_p_[2] - b.top_z);
     }
   }
 }
 
 void Simulator::update_object() noexcept {
-  if (obj_.grasped) {
-    obj_.position = ee_p_ + grasp_offset_;
-    const double d = (obj_.position - place_).norm();
-    // Open at the closest approach to the place point once within tolerance (gripper preconfigured to open at
-    // a defined position, paper §3.3.2).
-    if (d < cfg_.release_tolerance && d > prev_place_dist_) {
-      obj_.grasped = false;
-      obj_.placed = true;
-      obj_.release_time = time_s();
-      obj_.position[2] = place_[2];  // set down on the table at the place height
-    }
-    prev_place_dist_ = d;
-    return;
-  }
-  if (pick_enabled_ && !obj_.placed && (ee_p_ - obj_.position).norm() < cfg_.grasp_tolerance) {
+  // The gripper follows the arm command's gripper bit (the Franka Hand): closing takes the object if it is between
+  // the fingers, opening releases it where it is.
+  const bool close = have_arm_cmd_ && arm_cmd_.gripper != 0;
+  if (close && !gripper_closed_ && !obj_.grasped && (ee_p_ - obj_.position).norm() <= cfg_.capture_tolerance) {
     obj_.grasped = true;
     obj_.grasp_time = time_s();
     obj_.grasp_ee_velocity = ee_v_;
     grasp_offset_ = obj_.position - ee_p_;
-    prev_place_dist_ = 1e9;
+  } else if (!close && gripper_closed_ && obj_.grasped) {
+    obj_.grasped = false;
+    obj_.placed = true;
+    obj_.release_time = time_s();
   }
+  gripper_closed_ = close;
+  if (obj_.grasped) obj_.position = ee_p_ + grasp_offset_;
 }
 
 // ---- HAL adapters ------------------------------------------------------------------------------------------------
@@ -460,13 +457,7 @@ Status SimArmIo::write(const hal::ArmCommand& cmd) noexcept {
 
 Status SimTargetInput::read(hal::TargetObservation& out) noexcept {
   if (!sim_.configured_) return Status::kNotInitialized;
-  out.timestamp = sim_.clock_.now_us();
-  out.sequence = sim_.obj_.sequence;
-  out.x = sim_.obj_.position[0];
-  out.y = sim_.obj_.position[1];
-  out.z = sim_.obj_.position[2];
-  out.valid = 1;
-  return Status::kOk;
+  return sim_.observations_.pop(out) ? Status::kOk : Status::kNotFound;
 }
 
 }  // namespace wbl::sim

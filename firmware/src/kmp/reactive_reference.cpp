@@ -127,8 +127,14 @@ Status ReactiveReference::set_goal(double t_now, const Goal& goal, GoalResult* r
   // Algorithm 1 step 2: base pose for the new EE target from the M-KMP (prior-backed outside the demos).
   MkmpOutput base;
   QueryInfo minfo;
-  const Status ms = mkmp_->predict_mean(goal.ee_position, base, &minfo);
-  if (ms != Status::kOk) return ms;
+  if (goal.base_given) {
+    if (!goal.base_pose.allFinite()) return Status::kInvalidArgument;
+    base = goal.base_pose;
+    minfo.outside_span = false;
+  } else {
+    const Status ms = mkmp_->predict_mean(goal.ee_position, base, &minfo);
+    if (ms != Status::kOk) return ms;
+  }
   // Continuity at t_now, in the same atomic update. The anchor edit goes first so that a goal kUpsert never
   // matches the old anchor (it is already replaced) nor the new one (anchor_min_separation).
   std::array<Tkmp::Edit, 2> edits{};

@@ -180,6 +180,7 @@ Status encode(const ArmCommandMsg& m, CanFrame& out) noexcept {
   double v[sig::kMaxSignals] = {};
   v[sig::kArmCmdCounter] = m.counter;
   v[sig::kArmCmdHold] = m.hold ? 1.0 : 0.0;
+  v[sig::kArmCmdGripper] = m.gripper ? 1.0 : 0.0;
   put_arm(v, sig::kArmCmdQ, sig::kArmCmdDq, sig::kArmCmdTau, m.q, m.dq, m.tau);
   return encode_values(kArmCmdSpec, v, out);
 }
@@ -189,6 +190,7 @@ Status decode(const CanFrame& f, ArmCommandMsg& out) noexcept {
   if (s != Status::kOk) return s;
   out.counter = u8(v[sig::kArmCmdCounter]);
   out.hold = v[sig::kArmCmdHold] != 0.0;
+  out.gripper = v[sig::kArmCmdGripper] != 0.0;
   get_arm(v, sig::kArmCmdQ, sig::kArmCmdDq, sig::kArmCmdTau, out.q, out.dq, out.tau);
   return Status::kOk;
 }

@@ -144,6 +144,8 @@ void GatewayNode::step(hal::TimeUs now, GatewayOutput& out) noexcept {
   }
   out.arm = hal::ArmCommand{};
   out.arm.timestamp = now;
+  // The gripper keeps its last commanded state in every mode: a stop must not drop a held object.
+  out.arm.gripper = arm_cmd_.gripper ? 1 : 0;
   if (arm_.following) {
     out.arm.q = arm_cmd_.q;
     out.arm.dq = arm_cmd_.dq;

@@ -230,6 +230,7 @@ Status GatewayClient::write(const ArmCommand& cmd) noexcept {
   const TimeUs now = clock_.now_us();
   p::ArmCommandMsg m{};
   m.counter = arm_counter_;
+  m.gripper = cmd.gripper != 0;  // also in the safe state: holding an object is safer than dropping it
   if (!cmd.hold && !(finite_all(cmd.q) && finite_all(cmd.dq) && finite_all(cmd.tau))) {
     monitor_.raise(lf::kBadCommand, now);
   }
@@ -245,9 +246,11 @@ Status GatewayClient::write(const ArmCommand& cmd) noexcept {
   }
   p::CanFrame f{};
   if (p::encode(m, f) != Status::kOk) {
+    const bool gripper = m.gripper;
     m = p::ArmCommandMsg{};
     m.counter = arm_counter_;
     m.hold = true;
+    m.gripper = gripper;
     (void)p::encode(m, f);
     monitor_.raise(lf::kBadCommand, now);
   }

@@ -17,6 +17,28 @@ std::int64_t mono_ns() {
   ::clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
+
+std::unique_ptr<CanHal> start_client(std::unique_ptr<CanHal> h, const std::string& iface, bool lockstep,
+                                     const hal::Clock& sim_clock, double wait_s, std::string* error) {
+  h->client = std::make_unique<sc::GatewayClient>(*h->transport, lockstep ? sim_clock : h->monotonic);
+  sc::GatewayClientConfig cc{};
+  cc.lockstep = lockstep;
+  if (lockstep) {
+    // Simulated time does not pass while the controller waits: only the first frames need the startup grace.
+    cc.monitor.startup_grace_us = 1'000'000;
+  }
+  if (h->client->configure(cc) != Status::kOk || h->client->start() != Status::kOk) {
+    if (error) *error = "gateway client start failed on " + iface;
+    return nullptr;
+  }
+  if (wait_s <= 0.0 || wait_for_state(*h, wait_s)) return h;
+  if (error) {
+    *error = "no state from a gateway on " + iface + " within " + std::to_string(wait_s) +
+             " s (is `wbl gateway --iface " + iface + (lockstep ? " --lockstep" : "") + "` running?)";
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 std::unique_ptr<CanHal> open_can_hal(const std::string& iface, bool lockstep, const hal::Clock& sim_clock,
@@ -37,23 +59,16 @@ std::unique_ptr<CanHal> open_can_hal(const std::string& iface, bool lockstep, co
     if (error) *error = iface + " is not CAN FD capable (MTU 72 needed)";
     return nullptr;
   }
-  h->client = std::make_unique<sc::GatewayClient>(h->socket, lockstep ? sim_clock : h->monotonic);
-  sc::GatewayClientConfig cc{};
-  cc.lockstep = lockstep;
-  if (lockstep) {
-    // Simulated time does not pass while the controller waits: only the first frames need the startup grace.
-    cc.monitor.startup_grace_us = 1'000'000;
-  }
-  if (h->client->configure(cc) != Status::kOk || h->client->start() != Status::kOk) {
-    if (error) *error = "gateway client start failed on " + iface;
-    return nullptr;
-  }
-  if (wait_s <= 0.0 || wait_for_state(*h, wait_s)) return h;
-  if (error) {
-    *error = "no state from a gateway on " + iface + " within " + std::to_string(wait_s) +
-             " s (is `wbl gateway --iface " + iface + (lockstep ? " --lockstep" : "") + "` running?)";
-  }
-  return nullptr;
+  h->transport = &h->socket;
+  return start_client(std::move(h), iface, lockstep, sim_clock, wait_s, error);
+}
+
+std::unique_ptr<CanHal> open_can_hal(sc::CanTransport& transport, bool lockstep, const hal::Clock& sim_clock,
+                                     double wait_s, std::string* error) {
+  auto h = std::make_unique<CanHal>();
+  h->lockstep = lockstep;
+  h->transport = &transport;
+  return start_client(std::move(h), "the bus", lockstep, sim_clock, wait_s, error);
 }
 
 bool wait_for_state(CanHal& h, double wait_s) {
@@ -65,7 +80,7 @@ bool wait_for_state(CanHal& h, double wait_s) {
     const bool have_arm = h.client->read(a) == Status::kOk;
     const bool have_base = h.client->read(b) == Status::kOk;
     if (have_arm && have_base) return true;
-    (void)h.socket.wait_readable(20'000);
+    (void)h.transport->wait_readable(20'000);
   }
   return false;
 }
@@ -85,7 +100,7 @@ void Pacer::wait() noexcept {
   }
 }
 
-std::string describe(const sc::GatewayClient& c, const sc::CanSocket& s) {
+std::string describe(const sc::GatewayClient& c, const sc::CanTransport& s) {
   const auto& cs = c.stats();
   const auto& ls = c.monitor().stats();
   const auto& ts = s.stats();

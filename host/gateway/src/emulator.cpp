@@ -26,9 +26,9 @@ void EmulatorConfig::apply_scenario(const sim::Scenario& s) {
   sim.base_start = s.base_start;
   sim.object_start = s.object_start;
   sim.arm_lag_s = s.arm_lag;
-  sim.grasp_tolerance = s.grasp_tolerance;
-  grasp = s.grasp;
+  has_place = s.has_place;
   place = s.place;
+  place_via = s.place_via;
   moves = s.moves;
   duration_s = s.duration;
 }
@@ -59,7 +59,7 @@ Status Emulator::configure(const EmulatorConfig& cfg) {
   cfg_ = cfg;
   Status st = sim_.configure(cfg.sim);
   if (st != Status::kOk) return st;
-  sim_.set_grasp_plan(cfg.grasp, cfg.place);
+  if (cfg.has_place) sim_.request_place(cfg.place, cfg.place_via > 0.0 ? hal::TimeUs(std::llround(cfg.place_via * 1e6)) : 0);
   st = node_.configure(cfg.gateway);
   if (st != Status::kOk) return st;
   node_.reset(0);
@@ -101,8 +101,7 @@ void Emulator::scenario_events() {
   const double t = sim_.time_s();
   while (next_move_ < cfg_.moves.size() && cfg_.moves[next_move_].t <= t + 0.5e-6 * double(cfg_.sim.step_us)) {
     const sim::ScenarioMove& m = cfg_.moves[next_move_];
-    sim_.move_object(m.position);
-    sim_.set_grasp_plan(cfg_.grasp && m.kind == sim::MoveKind::kPick, cfg_.place);
+    sim_.move_object(m.position, m.intent, m.t_via > 0.0 ? hal::TimeUs(std::llround(m.t_via * 1e6)) : 0);
     ++next_move_;
   }
 }

@@ -6,6 +6,7 @@
 #include "wbl/rt/async_reference.hpp"
 #include "wbl/rt/control_tick.hpp"
 #include "wbl/rt/synthetic_task.hpp"
+#include "wbl/skill/skill.hpp"
 
 namespace wbl::rt::budget {
 namespace {
@@ -14,38 +15,35 @@ namespace {
 kmp::Tkmp g_tkmp;
 kmp::Tkmp g_tkmp_b;  // the async reference's second instance
 kmp::Mkmp g_mkmp;
-kmp::TkmpReference g_tref;
-kmp::MkmpReference g_mref;
-control::Controller g_controller;
+model::ModelImage g_image;
+skill::Skill g_skill;
 
 class SyntheticSource final : public TickSource {
  public:
-  SyntheticSource(long ticks, bool async) : ticks_(static_cast<std::size_t>(ticks)), async_(async), policy_(20.0) {}
+  SyntheticSource(long ticks, bool async) : ticks_(static_cast<std::size_t>(ticks)), async_(async) {}
 
   bool init(std::string* error) {
-    synthetic::make_tkmp_reference(g_tref);
-    synthetic::make_mkmp_reference(g_mref);
-    if (!ok(g_tkmp.init(synthetic::tkmp_config(), g_tref)) || !ok(g_mkmp.init(synthetic::mkmp_config(), g_mref))) {
-      *error = "synthetic KMP init failed";
+    synthetic::make_model_image(g_image);
+    if (!ok(g_skill.init(synthetic::skill_config(), g_image, g_tkmp, g_mkmp))) {
+      *error = "synthetic skill init failed";
       return false;
     }
-    if (async_ && !ok(g_tkmp_b.init(synthetic::tkmp_config(), g_tref))) {
-      *error = "synthetic KMP init failed";
+    if (async_) {
+      if (!ok(g_tkmp_b.init(g_tkmp.config(), g_image.tkmp)) ||
+          !ok(async_ref_.init(kmp::ReactiveReference::Config{}, g_tkmp, g_tkmp_b, g_mkmp))) {
+        *error = "synthetic async reference init failed";
+        return false;
+      }
+      g_skill.use_reference_port(async_ref_);
+    }
+    skill::SkillInput in{};
+    in.base = plant_.base_state;
+    in.arm = plant_.arm_state;
+    if (!ok(g_skill.start(in))) {
+      *error = "synthetic skill start failed";
       return false;
     }
-    const bool refs_ok =
-        async_ ? ok(async_ref_.init(kmp::ReactiveReference::Config{}, g_tkmp, g_tkmp_b, g_mkmp)) &&
-                     ok(async_ref_.start(0.0, synthetic::initial_ee(), BaseVec::Zero()))
-               : ok(reference_.init(kmp::ReactiveReference::Config{}, g_tkmp, g_mkmp)) &&
-                     ok(reference_.start(0.0, synthetic::initial_ee(), BaseVec::Zero()));
-    if (!refs_ok ||
-        !ok(g_controller.configure(control::ControllerConfig{})) ||
-        !ok(g_controller.reset(plant_.base_state, plant_.arm_state))) {
-      *error = "synthetic reference/controller init failed";
-      return false;
-    }
-    ReferencePort& port = async_ ? static_cast<ReferencePort&>(async_ref_) : inline_;
-    body_ = std::make_unique<ControlTick>(plant_.base(), plant_.arm(), target_, port, g_controller, policy_);
+    body_ = std::make_unique<ControlTick>(plant_.base(), plant_.arm(), target_, g_skill);
     if (!ok(body_->configure(ControlTickConfig{}))) {
       *error = "ControlTick configure failed";
       return false;
@@ -74,7 +72,7 @@ class SyntheticSource final : public TickSource {
     static constexpr std::array<std::size_t, 3> kMoveTicks{2000, 8000, 14000};
     static const std::array<Vec3, 3> kTargets{Vec3(2.2, 0.9, 0.85), Vec3(2.4, 0.7, 0.9), Vec3(2.6, 0.8, 0.88)};
     for (std::size_t i = 0; i < kMoveTicks.size(); ++i) {
-      if (k_ == kMoveTicks[i]) target_.move(kTargets[i], plant_.now_us);
+      if (k_ == kMoveTicks[i]) target_.move(kTargets[i], plant_.now_us, kViaTimeUs);
     }
     ++k_;
   }
@@ -88,20 +86,20 @@ class SyntheticSource final : public TickSource {
       worker_.join();
     }
   }
-  bool last_was_update() const override { return body_->last().update_applied; }
-  int last_hqp_iterations() const override { return body_->last().hqp_iterations; }
-  int hqp_iteration_bound() const override { return g_controller.config().hqp.max_iterations; }
+  bool last_was_update() const override {
+    return body_->last_output().goal_event && body_->last_output().event.changed;
+  }
+  int last_hqp_iterations() const override { return body_->last_output().control.hqp_iterations; }
+  int hqp_iteration_bound() const override { return g_skill.controller().config().hqp.max_iterations; }
 
  private:
   std::size_t ticks_;
   bool async_;
   std::size_t k_ = 0;
-  kmp::ReactiveReference reference_{};
-  InlineReference inline_{reference_};
+  static constexpr hal::TimeUs kViaTimeUs = 20'000'000;  // every move: reach by t = 20 s
   AsyncReactiveReference async_ref_{};
   synthetic::Plant plant_{};
   synthetic::ScriptedTarget target_{};
-  synthetic::FixedViaPolicy policy_;
   std::unique_ptr<ControlTick> body_;
   std::atomic<bool> stop_{false};
   std::thread worker_;

@@ -6,7 +6,10 @@
 #include <iterator>
 #include <vector>
 
+#include <cstdio>
+
 #include "wbl/model/model.hpp"
+#include "wbl/skill/skill_file.hpp"
 
 #ifndef WBL_SOURCE_DIR
 #define WBL_SOURCE_DIR "."
@@ -45,21 +48,44 @@ bool load_model(const std::string& path, ModelData& out, std::string* error) {
     }
     return false;
   }
-  out.tkmp_config = kmp::KmpConfig{};
-  out.tkmp_config.hyper = image->tkmp_hyper;
-  out.tkmp_reference = image->tkmp;
-  out.tkmp_prior = kmp::Tkmp::Prior{};
-  out.mkmp_config = kmp::KmpConfig{};
-  out.mkmp_config.hyper = image->mkmp_hyper;
-  out.mkmp_reference = image->mkmp;
-  out.mkmp_prior = image->mkmp_prior;
-  out.contact_velocity = image->task.contact_velocity;
-  out.t_pick = image->task.t_pick;
-  out.pick_position = image->task.pick_position;
-  out.t_place = image->task.t_place;
-  out.place_position = image->task.place_position;
+  out.image = *image;
   out.path = path;
+  out.skill = skill::SkillConfig{};
+  out.skill_path.clear();
+  const std::string sp = skill_path_for(path);
+  std::error_code ec;
+  if (std::filesystem::exists(sp, ec)) {
+    if (!load_skill(sp, out.skill, error)) return false;
+    out.skill_path = sp;
+  }
   return true;
+}
+
+bool load_skill(const std::string& path, skill::SkillConfig& out, std::string* error) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) {
+    if (error) *error = path + ": cannot open the skill file";
+    return false;
+  }
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  skill::SkillError se;
+  const Status st = skill::parse_skill(bytes.data(), bytes.size(), out, &se);
+  if (!ok(st)) {
+    if (error) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, " (%s, field %s%s, offset %zu, found %g, allowed [%g, %g])",
+                    skill::to_string(se.problem), se.field,
+                    se.index >= 0 ? ("[" + std::to_string(se.index) + "]").c_str() : "", se.offset, se.found, se.min,
+                    se.max);
+      *error = path + ": " + to_string(st) + buf;
+    }
+    return false;
+  }
+  return true;
+}
+
+std::string skill_path_for(const std::string& model_path) {
+  return std::filesystem::path(model_path).replace_extension(".wbls").string();
 }
 
 std::string default_model_path() {

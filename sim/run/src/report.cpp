@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "wbl/kinematics/panda.hpp"
+#include "wbl/kinematics/whole_body.hpp"
 #include "wbl/plot/svg_plot.hpp"
 
 namespace wbl::sim::run {
@@ -38,29 +40,139 @@ PaperRow paper_values(const std::string& n) {
   return {"", "", "", ""};
 }
 
-Summary summarize(const Runner& runner, const Tolerances& tol) {
+namespace {
+
+/// The room: the bounding box of the walls (a point outside it, or inside a wall, has left the room).
+struct Room {
+  bool any = false;
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, top = 0.0;
+};
+
+Room room_of(const world::ObstacleMap& m) {
+  Room r;
+  for (int i = 0; i < m.count; ++i) {
+    const world::Obstacle& b = m.boxes[static_cast<std::size_t>(i)];
+    if (b.kind != world::ObstacleKind::kWall) continue;
+    r.any = true;
+    r.x0 = std::min(r.x0, b.x_min);
+    r.x1 = std::max(r.x1, b.x_max);
+    r.y0 = std::min(r.y0, b.y_min);
+    r.y1 = std::max(r.y1, b.y_max);
+    r.top = std::max(r.top, b.top_z);
+  }
+  return r;
+}
+
+bool outside_room(const Room& r, const world::ObstacleMap& m, double x, double y, double z) {
+  if (!r.any) return false;
+  if (x < r.x0 || x > r.x1 || y < r.y0 || y > r.y1 || z < 0.0 || z > r.top) return true;
+  for (int i = 0; i < m.count; ++i) {
+    const world::Obstacle& b = m.boxes[static_cast<std::size_t>(i)];
+    if (b.kind == world::ObstacleKind::kWall && x > b.x_min && x < b.x_max && y > b.y_min && y < b.y_max) return true;
+  }
+  return false;
+}
+
+/// Hand points checked against table tops: the wrist (link 6 and link 7 frame origins), the flange and the hand
+/// TCP (the fingertips), by the project's forward kinematics (wbl/kinematics/whole_body.hpp).
+constexpr int kHandFrames[] = {5, 6, kArmDof, kArmDof + 1};
+constexpr const char* kHandFrameNames[] = {"wrist (link 6)", "wrist (link 7)", "flange", "hand TCP"};
+
+void add_check(Summary& s, const std::string& name, double value, double limit, const std::string& unit,
+               bool at_least, const std::string& detail = "") {
+  Check c{name, value, limit, unit, at_least, true, detail};
+  c.pass = std::isfinite(value) && (at_least ? value >= limit : value <= limit);
+  if (!c.pass) {
+    s.failures.push_back(name + ": " + fmt("%.6g", value) + " " + unit + (at_least ? " < " : " > ") +
+                         fmt("%.6g", limit) + " " + unit + (detail.empty() ? "" : " (" + detail + ")"));
+  }
+  s.checks.push_back(c);
+}
+
+
+/// The plant's truth as far as the log tells it (a run on the robot): the footprint at the odometry pose against the
+/// map, the measured joints against the Panda limits, the gripper command's closing and opening.
+PlantTruth plant_from_log(const RunRecord& run) {
+  PlantTruth p;
+  const TickLog& log = *run.log;
+  const skill::SkillConfig& cfg = run.config;
+  p.contacts.min_clearance = 1e9;
+  bool closed = false;
+  Vec3 offset = Vec3::Zero();
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const TickRow& r = log[i];
+    const BaseVec pose(r[k_base_x], r[k_base_y], r[k_base_yaw]);
+    for (int b = 0; b < cfg.obstacles.count; ++b) {
+      if (footprint_overlaps(pose, cfg.footprint, cfg.obstacles.boxes[static_cast<std::size_t>(b)])) {
+        ++p.contacts.touching_ticks;
+        break;
+      }
+    }
+    for (int j = 0; j < kArmDof; ++j) {
+      const auto k = static_cast<std::size_t>(j);
+      const double mid = 0.5 * (kinematics::panda::kQMax[k] + kinematics::panda::kQMin[k]);
+      const double half = 0.5 * (kinematics::panda::kQMax[k] - kinematics::panda::kQMin[k]);
+      p.arm.max_position_ratio = std::max(p.arm.max_position_ratio, std::abs(r[k_q1 + j] - mid) / half);
+      p.arm.max_velocity_ratio = std::max(p.arm.max_velocity_ratio, std::abs(r[k_dq1 + j]) / kinematics::panda::kDqMax[k]);
+    }
+    const Vec3 ee(r[k_ee_px], r[k_ee_py], r[k_ee_pz]);
+    const bool close = r[k_gripper] != 0.0;
+    if (close && !closed) {
+      p.object.grasped = true;
+      p.object.grasp_time = r[k_t];
+      p.object.grasp_ee_velocity = Vec3(r[k_ee_vx], r[k_ee_vy], r[k_ee_vz]);
+      offset = Vec3(r[k_obj_x], r[k_obj_y], r[k_obj_z]) - ee;
+    } else if (!close && closed) {
+      p.object.grasped = false;
+      p.object.placed = true;
+      p.object.release_time = r[k_t];
+    }
+    if (close) p.object.position = ee + offset;
+    closed = close;
+  }
+  if (!p.object.grasped && !p.object.placed && log.size() > 0) {
+    const TickRow& r = log[log.size() - 1];
+    p.object.position = Vec3(r[k_obj_x], r[k_obj_y], r[k_obj_z]);
+  }
+  return p;
+}
+
+}  // namespace
+
+Summary summarize(const RunRecord& run, const Tolerances& tol) {
   Summary s;
-  const Scenario& sc = runner.scenario();
-  const TickLog& log = runner.log();
-  const Simulator& sim = runner.sim();
+  const Scenario& sc = *run.scenario;
+  const skill::SkillConfig& cfg = run.config;
+  const TickLog& log = *run.log;
   s.scenario = sc.name;
   s.description = sc.description;
   s.scenario_file = sc.file;
-  s.model = runner.model().path;
+  s.model = run.model_path;
+  s.skill_file = run.skill_file;
+  s.world = run.world;
   s.duration = sc.duration;
-  s.time_scale = sc.time_scale;
-  s.ticks = runner.tick_index();
-  s.log_hash = runner.hash().hex();
-  s.base_tracking = sc.base_tracking;
+  s.time_rate = cfg.time_rate;
+  s.ticks = run.ticks;
+  s.log_hash = run.log_hash;
+  s.base_tracking = cfg.base_tracking;
+  s.grasp_skill = cfg.grasp;
+  s.overrides = run.overrides;
   s.tol = tol;
+  s.counters = run.counters;
+  s.mean_hqp_iterations = s.counters.ticks > 0 ? double(s.counters.hqp_iteration_sum) / double(s.counters.ticks) : 0.0;
   const std::size_t n = log.size();
   if (n == 0) {
     s.failures.push_back("no log rows (run not executed or keep_log off)");
     return s;
   }
-  // RMSE (eq. 9).
+  const PlantTruth plant = run.plant_known ? run.plant : plant_from_log(run);
+  const double dt = n > 1 ? log[1][k_t] - log[0][k_t] : 1e-3;
+
+  // RMSE (eq. 9), speeds, the reference.
+  const Room room = room_of(cfg.obstacles);
   std::array<double, 3> sp{}, sv{}, sb{};
   double ymin = 1e9, ymax = -1e9, rymin = 1e9, rymax = -1e9;
+  kinematics::ArmFrames frames;
   for (std::size_t i = 0; i < n; ++i) {
     const TickRow& r = log[i];
     for (int k = 0; k < 3; ++k) {
@@ -77,10 +189,35 @@ Summary summarize(const Runner& runner, const Tolerances& tol) {
     rymax = std::max(rymax, r[k_ref_byaw]);
     s.max_base_speed = std::max(s.max_base_speed, std::hypot(r[k_base_dx], r[k_base_dy]));
     s.max_base_yaw_rate = std::max(s.max_base_yaw_rate, std::abs(r[k_base_dyaw]));
+    const double v = std::sqrt(r[k_ee_vx] * r[k_ee_vx] + r[k_ee_vy] * r[k_ee_vy] + r[k_ee_vz] * r[k_ee_vz]);
+    if (!(v <= s.max_ee_speed)) s.max_ee_speed = v, s.t_max_ee_speed = r[k_t];
     if (i + 1 < n) {
       double d2 = 0.0;
       for (int k = 0; k < 3; ++k) d2 += std::pow(log[i + 1][k_ref_px + k] - r[k_ref_px + k], 2);
       s.max_reference_step = std::max(s.max_reference_step, std::sqrt(d2));
+    }
+    if (outside_room(room, cfg.obstacles, r[k_ref_px], r[k_ref_py], r[k_ref_pz]) ||
+        outside_room(room, cfg.obstacles, r[k_ref_bx], r[k_ref_by], 0.0)) {
+      ++s.reference_outside_room_ticks;
+    }
+    // Hand points vs table tops (forward kinematics of the logged joints and base pose).
+    ArmVec q;
+    for (int j = 0; j < kArmDof; ++j) q[j] = r[k_q1 + j];
+    kinematics::arm_frames(q, frames);
+    kinematics::Pose r_in_w;
+    kinematics::arm_base_pose(cfg.mount, BaseVec(r[k_base_x], r[k_base_y], r[k_base_yaw]), r_in_w);
+    for (int h = 0; h < 4; ++h) {
+      const Vec3 pw = r_in_w.rotation * frames[static_cast<std::size_t>(kHandFrames[h])].position + r_in_w.position;
+      for (int b = 0; b < cfg.obstacles.count; ++b) {
+        const world::Obstacle& ob = cfg.obstacles.boxes[static_cast<std::size_t>(b)];
+        if (ob.kind != world::ObstacleKind::kTable) continue;
+        if (pw[0] < ob.x_min || pw[0] > ob.x_max || pw[1] < ob.y_min || pw[1] > ob.y_max) continue;
+        const double height = pw[2] - ob.top_z;
+        if (height < s.min_hand_table_height) {
+          s.min_hand_table_height = height;
+          s.min_hand_point = std::string(kHandFrameNames[h]) + " at t = " + fmt("%.3f", r[k_t]) + " s";
+        }
+      }
     }
   }
   for (int k = 0; k < 3; ++k) {
@@ -90,121 +227,128 @@ Summary summarize(const Runner& runner, const Tolerances& tol) {
   }
   s.base_yaw_range = ymax - ymin;
   s.learned_yaw_range = rymax - rymin;
-  s.yaw_follow_rmse = s.rmse_base[2];
 
-  // Targets: min distance while each target is the active one.
-  const auto& ev = runner.goal_events();
-  std::vector<const GoalEvent*> moves;
-  for (const auto& e : ev) {
-    if (e.move_index >= 0) moves.push_back(&e);
-    s.max_update_jump_position = std::max(s.max_update_jump_position, e.jump_position);
-    s.max_update_jump_velocity = std::max(s.max_update_jump_velocity, e.jump_velocity);
+  // Targets: the object's goals (the start position and every move). A goal is active from its tick until the
+  // next object goal; it is required unless a later move replaced it before its via time.
+  std::vector<const RunEvent*> objects;
+  const RunEvent* place = nullptr;
+  for (const auto& e : run.events) {
+    if (e.goal.role == hal::TargetRole::kObject) objects.push_back(&e);
+    if (e.goal.role == hal::TargetRole::kPlace) place = &e;
+    s.max_update_jump_position = std::max(s.max_update_jump_position, e.goal.jump_position);
+    s.max_update_jump_velocity = std::max(s.max_update_jump_velocity, e.goal.jump_velocity);
   }
-  const double dt = n > 1 ? log[1][k_t] - log[0][k_t] : 1e-3;
-  for (std::size_t m = 0; m < moves.size(); ++m) {
-    const GoalEvent& e = *moves[m];
+  std::uint64_t refused = 0;
+  for (std::size_t m = 0; m < objects.size(); ++m) {
+    const RunEvent& e = *objects[m];
     TargetCheck tc;
     tc.move = e.move_index + 1;
-    tc.kind = e.kind;
-    tc.target = e.target;
+    tc.pick = e.goal.pick;
+    tc.target = e.goal.target;
     tc.t_move = e.t;
-    tc.t_via = e.t_via;
-    tc.base_goal = e.result.base_pose;
-    tc.outside_demos = e.result.base_outside_demos;
-    tc.status = e.status;
-    const double t_end = m + 1 < moves.size() ? moves[m + 1]->t : 1e18;
+    tc.changed = e.goal.changed;
+    tc.status = e.goal.status;
+    tc.refusal = e.goal.refusal;
+    tc.base_goal = e.goal.base_pose;
+    tc.outside_demos = e.goal.outside_demos;
+    // The demonstrated target (no update) is due at the learned pick time.
+    tc.t_via = e.goal.changed ? e.t_via
+                              : (run.task.tau_pick - log[0][k_tau]) / std::max(s.time_rate, 1e-9);
+    const double t_end = m + 1 < objects.size() ? objects[m + 1]->t : 1e18;
+    if (m + 1 < objects.size()) tc.t_replaced = t_end;
+    // Required: accepted, not replaced before its via time, due within the run; a target the reference already
+    // encoded (no update) is required only for a pick (the demonstrated reference is not a reach via-point).
+    tc.required = ok(e.goal.status) && (tc.t_replaced < 0.0 || tc.t_replaced > tc.t_via) &&
+                  tc.t_via < sc.duration && (e.goal.changed || e.goal.pick);
+    if (!ok(e.goal.status)) ++refused;
     tc.min_distance = 1e9;
-    tc.distance_at_via = -1.0;
     for (std::size_t i = 0; i < n; ++i) {
       const TickRow& r = log[i];
       if (r[k_t] < e.t || r[k_t] >= t_end) continue;
-      const Vec3 p(r[k_ee_px], r[k_ee_py], r[k_ee_pz]);
-      const double d = (p - e.target).norm();
+      const double d = (Vec3(r[k_ee_px], r[k_ee_py], r[k_ee_pz]) - e.goal.target).norm();
       if (d < tc.min_distance) tc.min_distance = d, tc.t_min = r[k_t];
-      if (std::abs(r[k_t] - e.t_via) < 0.5 * dt) {
-        tc.distance_at_via = d;
-        tc.reference_at_via = (Vec3(r[k_ref_px], r[k_ref_py], r[k_ref_pz]) - e.target).norm();
-      }
+      if (std::abs(r[k_t] - tc.t_via) < 0.5 * dt) tc.distance_at_via = d;
     }
-    tc.reached = ok(e.status) && tc.min_distance <= tol.target_reach;
-    if (!tc.reached) {
-      s.failures.push_back("target " + std::to_string(tc.move) + " not reached: min distance " +
-                           fmt("%.4f", tc.min_distance) + " m > " + fmt("%.3f", tol.target_reach) + " m" +
-                           (ok(e.status) ? "" : std::string(" (set_goal: ") + to_string(e.status) + ")"));
-    }
+    tc.reached = tc.min_distance <= tol.target_reach;
     s.targets.push_back(tc);
   }
+  for (const auto& tc : s.targets) {
+    if (!tc.required) continue;
+    const std::string name = tc.move == 0 ? "object at the start" : "target " + std::to_string(tc.move);
+    add_check(s, name + " reached (" + (tc.pick ? "pick" : "reach") + ")", tc.min_distance, tol.target_reach, "m",
+              false, "closest at t = " + fmt("%.2f", tc.t_min) + " s; via at " + fmt("%.2f", tc.t_via) + " s");
+  }
+  add_check(s, "targets refused", double(refused), 0.0, "", false);
 
-  // Pick and place.
-  const ObjectState& obj = sim.object();
-  s.pick_required = sc.grasp;
+  // Pick and place (what the plant's gripper did).
+  const ObjectState& obj = plant.object;
+  const TargetCheck* pick = nullptr;
+  for (const auto& tc : s.targets) {
+    if (tc.pick && tc.required) pick = &tc;
+  }
+  s.pick_required = pick != nullptr;
   s.grasped = obj.grasp_time >= 0.0;
   s.placed = obj.placed;
   s.t_grasp = obj.grasp_time;
   s.t_release = obj.release_time;
   s.grasp_velocity = obj.grasp_ee_velocity;
   s.object_final = obj.position;
-  s.place_error_xy = std::hypot(obj.position[0] - sc.place[0], obj.position[1] - sc.place[1]);
-  if (sc.grasp) {
-    const GoalEvent* pick = nullptr;
-    for (const GoalEvent* e : moves) {
-      if (e->kind == MoveKind::kPick) pick = e;
+  s.place_point = place != nullptr ? place->goal.target : run.task.place_position;
+  s.place_error_xy = std::hypot(obj.position[0] - s.place_point[0], obj.position[1] - s.place_point[1]);
+  if (s.pick_required) {
+    for (const auto& e : run.events) {
+      if (e.goal.role == hal::TargetRole::kObject && e.goal.pick) s.requested_velocity = e.goal.velocity;
     }
-    s.requested_velocity = pick != nullptr ? pick->velocity : runner.model().contact_velocity;
-    if (!s.grasped) {
-      s.failures.push_back("the object was never grasped");
-    } else {
-      s.pick_velocity_error = (s.grasp_velocity - s.requested_velocity).norm();
-      if (s.pick_velocity_error > tol.pick_velocity) {
-        s.failures.push_back("pick velocity error " + fmt("%.4f", s.pick_velocity_error) + " m/s > " +
-                             fmt("%.3f", tol.pick_velocity) + " m/s");
-      }
-      for (std::size_t i = 0; i < n; ++i) {
-        if (std::abs(log[i][k_t] - s.t_grasp) < 0.5 * dt) {
-          s.pick_position_error = (Vec3(log[i][k_ee_px], log[i][k_ee_py], log[i][k_ee_pz]) -
-                                   Vec3(log[i][k_obj_x], log[i][k_obj_y], log[i][k_obj_z])).norm();
-        }
+    if (!pick->changed) s.requested_velocity = run.task.contact_velocity;
+    bool at_via = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (std::abs(log[i][k_t] - pick->t_via) < 0.5 * dt) {
+        s.via_velocity = Vec3(log[i][k_ee_vx], log[i][k_ee_vy], log[i][k_ee_vz]);
+        at_via = true;
       }
     }
-    if (!s.placed) {
-      s.failures.push_back("the object was not placed (gripper never opened near B)");
-    } else if (s.place_error_xy > tol.place) {
-      s.failures.push_back("place error " + fmt("%.4f", s.place_error_xy) + " m > " + fmt("%.3f", tol.place) + " m");
+    s.pick_velocity_error = at_via ? (s.via_velocity - s.requested_velocity).norm() : std::nan("");
+    add_check(s, "object grasped", s.grasped ? 1.0 : 0.0, 1.0, "", true,
+              s.grasped ? "t = " + fmt("%.3f", s.t_grasp) + " s" : "never");
+    add_check(s, "pick velocity at the via time", s.pick_velocity_error, tol.pick_velocity, "m/s", false,
+              "EE " + vec3(s.via_velocity) + " vs requested " + vec3(s.requested_velocity) + " at t = " +
+                  fmt("%.2f", pick->t_via) + " s");
+    add_check(s, "object placed", s.placed ? 1.0 : 0.0, 1.0, "", true,
+              s.placed ? "t = " + fmt("%.3f", s.t_release) + " s" : "the gripper never opened at the place point");
+    if (s.placed) {
+      add_check(s, "place error (x-y)", s.place_error_xy, tol.place, "m", false, "object at " + vec3(s.object_final));
     }
   }
 
-  // Limits.
-  const ArmLimitStats& al = sim.arm_limits();
+  // Safety.
+  const ContactStats& cs = plant.contacts;
+  s.begin_contacts = cs.begin_contacts;
+  s.touching_ticks = cs.touching_ticks;
+  s.min_clearance = cs.min_clearance;
+  s.max_penetration = cs.max_penetration;
+  add_check(s, "base footprint touching an obstacle", double(cs.touching_ticks), 0.0, "ticks", false,
+            "min clearance " + fmt("%.4f", cs.min_clearance) + " m");
+  add_check(s, "hand height over a table top", s.min_hand_table_height > 1e8 ? 1e9 : s.min_hand_table_height,
+            tol.hand_table_clearance, "m", true, s.min_hand_table_height > 1e8 ? "never over a table" : s.min_hand_point);
+  add_check(s, "EE speed", s.max_ee_speed, tol.ee_speed, "m/s", false, "at t = " + fmt("%.3f", s.t_max_ee_speed) + " s");
+  add_check(s, "reference jump at an update", s.max_update_jump_position, tol.update_jump, "m", false);
+  add_check(s, "reference outside the room", double(s.reference_outside_room_ticks), 0.0, "ticks", false,
+            room.any ? "EE or base reference outside the walls" : "no walls in the map");
+  const ArmLimitStats& al = plant.arm;
   s.plant_position_clamps = al.position_clamps;
   s.plant_velocity_clamps = al.velocity_clamps;
   s.plant_accel_clamps = al.accel_clamps;
   s.max_joint_position_ratio = al.max_position_ratio;
   s.max_joint_velocity_ratio = al.max_velocity_ratio;
-  s.controller = runner.counters();
-  if (al.position_clamps > 0 || al.max_position_ratio > 1.0) {
-    s.failures.push_back("a joint position limit was hit (" + std::to_string(al.position_clamps) + " ticks)");
-  }
-  if (al.velocity_clamps > 0) {
-    s.failures.push_back("a joint velocity limit was hit (" + std::to_string(al.velocity_clamps) + " ticks)");
-  }
-  if (s.controller.safe_stop_ticks > 0) {
-    s.failures.push_back("controller safe stop on " + std::to_string(s.controller.safe_stop_ticks) + " ticks");
-  }
-  if (s.controller.reference_errors > 0) s.failures.push_back("reference sample errors");
-
-  // Contacts.
-  const ContactStats& cs = sim.contacts();
-  s.begin_contacts = cs.begin_contacts;
-  s.touching_ticks = cs.touching_ticks;
-  s.min_clearance = cs.min_clearance;
-  s.max_penetration = cs.max_penetration;
-  s.min_ee_table_height = sim.min_ee_table_height();
-  if (cs.max_penetration > tol.penetration) {
-    s.failures.push_back("the base penetrated an obstacle by " + fmt("%.4f", cs.max_penetration) + " m");
-  }
-  // Touching (a graze without penetration) is reported in the checks table, not counted as a failure.
-  if (!sc.base_tracking && s.base_yaw_range > tol.yaw_without) {
-    s.failures.push_back("without base tracking the yaw moved by " + fmt("%.3f", s.base_yaw_range) + " rad");
+  add_check(s, "arm joint position limit hits", double(al.position_clamps), 0.0, "ticks", false,
+            "max use " + fmt("%.3f", al.max_position_ratio) + " of the half range");
+  add_check(s, "arm joint velocity limit hits", double(al.velocity_clamps), 0.0, "ticks", false,
+            "max use " + fmt("%.3f", al.max_velocity_ratio));
+  add_check(s, "controller safe-stop ticks", double(s.counters.safe_stop_ticks), 0.0, "ticks", false);
+  add_check(s, "reference sample errors", double(s.counters.reference_errors), 0.0, "ticks", false);
+  if (!cfg.base_tracking) {
+    add_check(s, "without base tracking: base yaw range", s.base_yaw_range, tol.yaw_without, "rad", false,
+              "learned turn " + fmt("%.3f", s.learned_yaw_range) + " rad");
   }
   return s;
 }
@@ -221,8 +365,11 @@ std::string summary_markdown(const Summary& s) {
   }
   o << "\n\n| | |\n|---|---|\n"
     << "| scenario file | `" << s.scenario_file << "` |\n| model | `" << s.model << "` |\n"
-    << "| duration | " << fmt("%.3f", s.duration) << " s (" << s.ticks << " ticks at 1 kHz), time_scale "
-    << fmt("%.3f", s.time_scale) << " |\n| base tracking (HQP level 2) | " << (s.base_tracking ? "on" : "off")
+    << "| skill | `" << s.skill_file << "` |\n"
+    << "| skill overrides (scenario) | " << (s.overrides.empty() ? std::string("none") : "") ;
+  for (std::size_t i = 0; i < s.overrides.size(); ++i) o << (i ? ", " : "") << "`" << s.overrides[i] << "`";
+  o << " |\n| duration | " << fmt("%.3f", s.duration) << " s (" << s.ticks << " ticks at 1 kHz), time_rate "
+    << fmt("%.3f", s.time_rate) << " |\n| base tracking (HQP level 2) | " << (s.base_tracking ? "on" : "off")
     << " |\n| log hash (FNV-1a 64 over every value) | `" << s.log_hash << "` |\n\n";
   o << "## RMSE (eq. 9), paper layout\n\n| Experiment | this run | paper" << (p.table[0] ? std::string(" (") + p.table + ")" : "")
     << " |\n|---|---|---|\n";
@@ -231,130 +378,121 @@ std::string summary_markdown(const Summary& s) {
   o << "| RMSE_base (m, m, rad) | " << triple(s.rmse_base) << (s.base_tracking ? "" : " (not tracked)") << " | "
     << p.base << " |\n\n";
   if (!s.targets.empty()) {
-    o << "## Targets (the human moved the object)\n\n"
-      << "| # | kind | moved at (s) | target (m, W) | via at (s) | M-KMP base (m, m, rad) | outside demos | "
-         "min EE distance (m) | at (s) | reached (<= " << fmt("%.3f", s.tol.target_reach) << " m) |\n"
-      << "|---|---|---|---|---|---|---|---|---|---|\n";
+    o << "## Targets (the object as perception reported it)\n\n"
+      << "| # | kind | at (s) | target (m, W) | via at (s) | M-KMP base (m, m, rad) | outside demos | "
+         "min EE distance (m) | at (s) | required | reached (<= " << fmt("%.3f", s.tol.target_reach) << " m) |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& t : s.targets) {
-      o << "| " << t.move << " | " << (t.kind == MoveKind::kPick ? "pick" : "reach") << " | " << fmt("%.2f", t.t_move)
-        << " | " << vec3(t.target) << " | " << fmt("%.2f", t.t_via) << " | "
-        << triple({t.base_goal[0], t.base_goal[1], t.base_goal[2]}) << " | " << (t.outside_demos ? "yes" : "no")
-        << " | " << fmt("%.4f", t.min_distance) << " | " << fmt("%.2f", t.t_min) << " | "
-        << (t.reached ? "yes" : "**no**") << " |\n";
+      o << "| " << (t.move == 0 ? std::string("start") : std::to_string(t.move)) << " | " << (t.pick ? "pick" : "reach")
+        << " | " << fmt("%.2f", t.t_move) << " | " << vec3(t.target) << " | " << fmt("%.2f", t.t_via) << " | "
+        << (t.changed ? triple({t.base_goal[0], t.base_goal[1], t.base_goal[2]}) : std::string("(demonstrated)"))
+        << " | " << (t.outside_demos ? "yes" : "no") << " | " << fmt("%.4f", t.min_distance) << " | "
+        << fmt("%.2f", t.t_min) << " | "
+        << (t.required ? "yes" : (ok(t.status) ? "no (replaced at " + fmt("%.2f", t.t_replaced) + " s)"
+                                               : std::string("refused: ") + skill::to_string(t.refusal)))
+        << " | " << (t.reached ? "yes" : (t.required ? "**no**" : "no")) << " |\n";
     }
     o << "\n";
   }
-  o << "## Checks\n\n| check | value | limit |\n|---|---|---|\n";
-  if (s.pick_required) {
-    o << "| grasped | " << (s.grasped ? "yes, t = " + fmt("%.3f", s.t_grasp) + " s" : std::string("**no**")) << " | |\n";
-    o << "| EE velocity at the grasp (m/s, W) | " << vec3(s.grasp_velocity) << " | requested "
-      << vec3(s.requested_velocity) << " |\n";
-    o << "| pick velocity error | " << fmt("%.4f", s.pick_velocity_error) << " m/s | <= "
-      << fmt("%.3f", s.tol.pick_velocity) << " m/s |\n";
-    o << "| EE-object distance when the gripper closed | " << fmt("%.4f", s.pick_position_error) << " m | < grasp tolerance |\n";
-    o << "| placed | " << (s.placed ? "yes, t = " + fmt("%.3f", s.t_release) + " s" : std::string("**no**")) << " | |\n";
-    o << "| final object position (m, W) | " << vec3(s.object_final) << " | B |\n";
-    o << "| place error (x-y) | " << fmt("%.4f", s.place_error_xy) << " m | <= " << fmt("%.3f", s.tol.place) << " m |\n";
+  o << "## Checks\n\n| check | value | limit | result | detail |\n|---|---|---|---|---|\n";
+  for (const Check& c : s.checks) {
+    o << "| " << c.name << " | " << fmt("%.6g", c.value) << " " << c.unit << " | " << (c.at_least ? ">= " : "<= ")
+      << fmt("%.6g", c.limit) << " " << c.unit << " | " << (c.pass ? "pass" : "**FAIL**") << " | " << c.detail << " |\n";
   }
-  o << "| arm position limit hits (plant) | " << s.plant_position_clamps << " ticks | 0 |\n"
-    << "| max joint position use (1 = at limit) | " << fmt("%.3f", s.max_joint_position_ratio) << " | < 1 |\n"
-    << "| arm velocity limit hits (plant) | " << s.plant_velocity_clamps << " ticks | 0 |\n"
-    << "| max joint velocity use | " << fmt("%.3f", s.max_joint_velocity_ratio) << " | <= 1 |\n"
-    << "| arm acceleration clips (plant) | " << s.plant_accel_clamps << " ticks | |\n"
+  o << "\n## Other figures\n\n| figure | value |\n|---|---|\n"
+    << "| EE velocity when the gripper closed (m/s, W) | " << vec3(s.grasp_velocity) << " |\n"
     << "| max base speed / yaw rate | " << fmt("%.3f", s.max_base_speed) << " m/s / " << fmt("%.3f", s.max_base_yaw_rate)
-    << " rad/s | 1.5 m/s / 3 rad/s |\n"
-    << "| base contacts (BeginContact; touching ticks) | " << s.begin_contacts << " (" << s.touching_ticks
-    << " ticks) | reported |\n"
-    << "| min base clearance to table/walls | " << fmt("%.4f", s.min_clearance) << " m | > 0 |\n"
-    << "| max base penetration | " << fmt("%.4f", s.max_penetration) << " m | <= " << fmt("%.3f", s.tol.penetration)
-    << " m (Box2D linear slop) |\n"
-    << "| min EE height over a table top | "
-    << (s.min_ee_table_height > 1e8 ? std::string("never over a table") : fmt("%.4f", s.min_ee_table_height) + " m")
-    << " | > 0 |\n"
-    << "| controller safe-stop ticks | " << s.controller.safe_stop_ticks << " | 0 |\n"
-    << "| controller limit-conflict / resync / torque-saturated ticks | " << s.controller.limits_conflict_ticks << " / "
-    << s.controller.resync_ticks << " / " << s.controller.torque_saturated_ticks << " | |\n"
-    << "| HQP iterations mean / max | " << fmt("%.2f", s.controller.mean_hqp_iterations) << " / "
-    << s.controller.max_hqp_iterations << " | iteration-limit ticks " << s.controller.iteration_limit_ticks << " |\n"
-    << "| reference jump at an update (pos / vel) | " << fmt("%.2e", s.max_update_jump_position) << " m / "
-    << fmt("%.2e", s.max_update_jump_velocity) << " m/s | no jump |\n"
-    << "| max reference step per tick | " << fmt("%.2e", s.max_reference_step) << " m | |\n"
+    << " rad/s |\n"
+    << "| base contacts (BeginContact) / max penetration | " << s.begin_contacts << " / " << fmt("%.4f", s.max_penetration) << " m |\n"
+    << "| arm acceleration clips (plant) | " << s.plant_accel_clamps << " ticks |\n"
+    << "| controller limit-conflict / resync / torque-saturated ticks | " << s.counters.limits_conflict_ticks << " / "
+    << s.counters.resync_ticks << " / " << s.counters.torque_saturated_ticks << " |\n"
+    << "| HQP iterations mean / max / iteration-limit ticks | " << fmt("%.2f", s.mean_hqp_iterations) << " / "
+    << s.counters.max_hqp_iterations << " / " << s.counters.iteration_limit_ticks << " |\n"
+    << "| reference velocity jump at an update | " << fmt("%.2e", s.max_update_jump_velocity) << " m/s |\n"
+    << "| max reference step per tick | " << fmt("%.2e", s.max_reference_step) << " m |\n"
+    << "| reference past the learned span | " << s.counters.past_span_ticks << " ticks |\n"
     << "| base yaw range actual / learned | " << fmt("%.3f", s.base_yaw_range) << " / " << fmt("%.3f", s.learned_yaw_range)
-    << " rad | " << (s.base_tracking ? "follows the learned yaw" : "without: < " + fmt("%.2f", s.tol.yaw_without) + " rad")
-    << " |\n\n";
-  o << "Plots: `overview.svg` (like the paper's Figs 5-7), `topdown.svg`, `ee_world.svg`, `ee_arm_frame.svg`, "
-       "`base.svg`, `ee_velocity.svg`; per-tick log: `log.csv`.\n";
+    << " rad |\n\n";
+  o << "Velocities are in run time (the reference's d p / d tau times time_rate). Plots: `overview.svg` (like the "
+       "paper's Figs 5-7), `topdown.svg`, `ee_world.svg`, `ee_arm_frame.svg`, `base.svg`, `ee_velocity.svg`; per-tick "
+       "log: `log.csv`.\n";
   return o.str();
 }
 
 std::string summary_json(const Summary& s) {
   std::ostringstream o;
-  auto arr = [](const std::array<double, 3>& v) {
-    return "[" + fmt("%.6g", v[0]) + ", " + fmt("%.6g", v[1]) + ", " + fmt("%.6g", v[2]) + "]";
-  };
+  auto num = [](double v) { return std::isfinite(v) ? fmt("%.9g", v) : std::string("null"); };
+  auto arr = [&](const std::array<double, 3>& v) { return "[" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + "]"; };
   auto v3 = [&](const Vec3& v) { return arr({v[0], v[1], v[2]}); };
   auto str = [](const std::string& x) {
     std::string r = "\"";
-    for (char c : x) {
-      if (c == '"' || c == '\\') r += '\\';
-      if (c == '\n') {
-        r += "\\n";
-        continue;
+    for (unsigned char c : x) {
+      if (c == '"' || c == '\\') {
+        r += '\\';
+        r += char(c);
+      } else if (c < 0x20) {
+        char b[8];
+        std::snprintf(b, sizeof b, "\\u%04x", c);
+        r += b;
+      } else {
+        r += char(c);
       }
-      r += c;
     }
     return r + "\"";
   };
+  auto boolean = [](bool b) { return b ? "true" : "false"; };
   o << "{\n  \"scenario\": " << str(s.scenario) << ",\n  \"scenario_file\": " << str(s.scenario_file)
-    << ",\n  \"model\": " << str(s.model) << ",\n  \"success\": " << (s.success() ? "true" : "false")
-    << ",\n  \"failures\": [";
+    << ",\n  \"model\": " << str(s.model) << ",\n  \"skill\": " << str(s.skill_file)
+    << ",\n  \"skill_overrides\": [";
+  for (std::size_t i = 0; i < s.overrides.size(); ++i) o << (i ? ", " : "") << str(s.overrides[i]);
+  o << "],\n  \"success\": " << boolean(s.success()) << ",\n  \"failures\": [";
   for (std::size_t i = 0; i < s.failures.size(); ++i) o << (i ? ", " : "") << str(s.failures[i]);
-  o << "],\n  \"duration_s\": " << s.duration << ",\n  \"ticks\": " << s.ticks << ",\n  \"time_scale\": "
-    << s.time_scale << ",\n  \"base_tracking\": " << (s.base_tracking ? "true" : "false") << ",\n  \"log_hash\": "
+  o << "],\n  \"duration_s\": " << num(s.duration) << ",\n  \"ticks\": " << s.ticks << ",\n  \"time_rate\": "
+    << num(s.time_rate) << ",\n  \"base_tracking\": " << boolean(s.base_tracking) << ",\n  \"log_hash\": "
     << str(s.log_hash) << ",\n  \"rmse\": {\"ee_position_m\": " << arr(s.rmse_ee_position)
     << ", \"ee_velocity_mps\": " << arr(s.rmse_ee_velocity) << ", \"base_m_m_rad\": " << arr(s.rmse_base) << "},\n";
   const PaperRow p = paper_values(s.scenario);
   o << "  \"paper\": {\"table\": " << str(p.table) << ", \"ee_position_m\": " << str(p.ee_position)
     << ", \"ee_velocity_mps\": " << str(p.ee_velocity) << ", \"base_m_m_rad\": " << str(p.base) << "},\n";
-  o << "  \"targets\": [";
+  o << "  \"checks\": [";
+  for (std::size_t i = 0; i < s.checks.size(); ++i) {
+    const Check& c = s.checks[i];
+    o << (i ? ",\n    " : "\n    ") << "{\"name\": " << str(c.name) << ", \"value\": " << num(c.value)
+      << ", \"limit\": " << num(c.limit) << ", \"unit\": " << str(c.unit) << ", \"relation\": \""
+      << (c.at_least ? ">=" : "<=") << "\", \"pass\": " << boolean(c.pass) << ", \"detail\": " << str(c.detail) << "}";
+  }
+  o << "\n  ],\n  \"targets\": [";
   for (std::size_t i = 0; i < s.targets.size(); ++i) {
     const auto& t = s.targets[i];
-    o << (i ? ",\n    " : "\n    ") << "{\"move\": " << t.move << ", \"kind\": \""
-      << (t.kind == MoveKind::kPick ? "pick" : "reach") << "\", \"t_move_s\": " << t.t_move << ", \"t_via_s\": "
-      << t.t_via << ", \"target_m\": " << v3(t.target) << ", \"base_goal\": "
-      << arr({t.base_goal[0], t.base_goal[1], t.base_goal[2]}) << ", \"outside_demos\": "
-      << (t.outside_demos ? "true" : "false") << ", \"min_distance_m\": " << fmt("%.6g", t.min_distance)
-      << ", \"t_min_s\": " << t.t_min << ", \"distance_at_via_m\": " << fmt("%.6g", t.distance_at_via)
-      << ", \"reached\": " << (t.reached ? "true" : "false") << ", \"status\": " << str(to_string(t.status)) << "}";
+    o << (i ? ",\n    " : "\n    ") << "{\"move\": " << t.move << ", \"kind\": \"" << (t.pick ? "pick" : "reach")
+      << "\", \"t_move_s\": " << num(t.t_move) << ", \"t_via_s\": " << num(t.t_via) << ", \"target_m\": "
+      << v3(t.target) << ", \"changed\": " << boolean(t.changed) << ", \"base_goal\": "
+      << arr({t.base_goal[0], t.base_goal[1], t.base_goal[2]}) << ", \"outside_demos\": " << boolean(t.outside_demos)
+      << ", \"min_distance_m\": " << num(t.min_distance) << ", \"t_min_s\": " << num(t.t_min)
+      << ", \"distance_at_via_m\": " << num(t.distance_at_via) << ", \"required\": " << boolean(t.required)
+      << ", \"reached\": " << boolean(t.reached) << ", \"status\": " << str(to_string(t.status))
+      << ", \"refusal\": " << str(skill::to_string(t.refusal)) << "}";
   }
-  o << "\n  ],\n  \"pick\": {\"required\": " << (s.pick_required ? "true" : "false") << ", \"grasped\": "
-    << (s.grasped ? "true" : "false") << ", \"t_grasp_s\": " << s.t_grasp << ", \"ee_velocity_mps\": "
-    << v3(s.grasp_velocity) << ", \"requested_velocity_mps\": " << v3(s.requested_velocity)
-    << ", \"velocity_error_mps\": " << fmt("%.6g", s.pick_velocity_error) << ", \"tolerance_mps\": "
-    << s.tol.pick_velocity << "},\n";
-  o << "  \"place\": {\"placed\": " << (s.placed ? "true" : "false") << ", \"t_release_s\": " << s.t_release
-    << ", \"object_final_m\": " << v3(s.object_final) << ", \"error_xy_m\": " << fmt("%.6g", s.place_error_xy)
-    << "},\n";
-  o << "  \"limits\": {\"plant_position_clamps\": " << s.plant_position_clamps << ", \"plant_velocity_clamps\": "
-    << s.plant_velocity_clamps << ", \"plant_accel_clamps\": " << s.plant_accel_clamps
-    << ", \"max_joint_position_ratio\": " << fmt("%.6g", s.max_joint_position_ratio)
-    << ", \"max_joint_velocity_ratio\": " << fmt("%.6g", s.max_joint_velocity_ratio) << ", \"max_base_speed_mps\": "
-    << fmt("%.6g", s.max_base_speed) << ", \"max_base_yaw_rate_radps\": " << fmt("%.6g", s.max_base_yaw_rate)
-    << "},\n";
-  o << "  \"controller\": {\"safe_stop_ticks\": " << s.controller.safe_stop_ticks << ", \"limits_conflict_ticks\": "
-    << s.controller.limits_conflict_ticks << ", \"resync_ticks\": " << s.controller.resync_ticks
-    << ", \"iteration_limit_ticks\": " << s.controller.iteration_limit_ticks << ", \"torque_saturated_ticks\": "
-    << s.controller.torque_saturated_ticks << ", \"hqp_iterations_mean\": " << fmt("%.4g", s.controller.mean_hqp_iterations)
-    << ", \"hqp_iterations_max\": " << s.controller.max_hqp_iterations << "},\n";
-  o << "  \"contacts\": {\"begin_contacts\": " << s.begin_contacts << ", \"touching_ticks\": " << s.touching_ticks
-    << ", \"min_clearance_m\": " << fmt("%.6g", s.min_clearance) << ", \"max_penetration_m\": "
-    << fmt("%.6g", s.max_penetration) << ", \"min_ee_table_height_m\": " << fmt("%.6g", s.min_ee_table_height)
-    << "},\n";
-  o << "  \"continuity\": {\"max_update_jump_position_m\": " << fmt("%.6g", s.max_update_jump_position)
-    << ", \"max_update_jump_velocity_mps\": " << fmt("%.6g", s.max_update_jump_velocity)
-    << ", \"max_reference_step_m\": " << fmt("%.6g", s.max_reference_step) << "},\n";
-  o << "  \"yaw\": {\"actual_range_rad\": " << fmt("%.6g", s.base_yaw_range) << ", \"learned_range_rad\": "
-    << fmt("%.6g", s.learned_yaw_range) << ", \"rmse_rad\": " << fmt("%.6g", s.yaw_follow_rmse) << "}\n}\n";
+  o << "\n  ],\n  \"pick\": {\"required\": " << boolean(s.pick_required) << ", \"grasped\": " << boolean(s.grasped)
+    << ", \"t_grasp_s\": " << num(s.t_grasp) << ", \"grasp_ee_velocity_mps\": " << v3(s.grasp_velocity)
+    << ", \"via_ee_velocity_mps\": " << v3(s.via_velocity) << ", \"requested_velocity_mps\": "
+    << v3(s.requested_velocity) << ", \"velocity_error_mps\": " << num(s.pick_velocity_error) << "},\n";
+  o << "  \"place\": {\"placed\": " << boolean(s.placed) << ", \"t_release_s\": " << num(s.t_release)
+    << ", \"place_point_m\": " << v3(s.place_point) << ", \"object_final_m\": " << v3(s.object_final)
+    << ", \"error_xy_m\": " << num(s.place_error_xy) << "},\n";
+  o << "  \"figures\": {\"max_ee_speed_mps\": " << num(s.max_ee_speed) << ", \"min_hand_table_height_m\": "
+    << num(s.min_hand_table_height > 1e8 ? std::nan("") : s.min_hand_table_height)
+    << ", \"max_update_jump_position_m\": " << num(s.max_update_jump_position)
+    << ", \"max_update_jump_velocity_mps\": " << num(s.max_update_jump_velocity) << ", \"max_reference_step_m\": "
+    << num(s.max_reference_step) << ", \"min_clearance_m\": " << num(s.min_clearance) << ", \"touching_ticks\": "
+    << s.touching_ticks << ", \"max_base_speed_mps\": " << num(s.max_base_speed) << ", \"max_base_yaw_rate_radps\": "
+    << num(s.max_base_yaw_rate) << ", \"max_joint_position_ratio\": " << num(s.max_joint_position_ratio)
+    << ", \"max_joint_velocity_ratio\": " << num(s.max_joint_velocity_ratio) << ", \"hqp_iterations_mean\": "
+    << num(s.mean_hqp_iterations) << ", \"hqp_iterations_max\": " << s.counters.max_hqp_iterations
+    << ", \"safe_stop_ticks\": " << s.counters.safe_stop_ticks << ", \"past_span_ticks\": " << s.counters.past_span_ticks
+    << ", \"base_yaw_range_rad\": " << num(s.base_yaw_range) << ", \"learned_yaw_range_rad\": "
+    << num(s.learned_yaw_range) << "}\n}\n";
   return o.str();
 }
 
@@ -367,7 +505,7 @@ using plot::Figure;
 using plot::Series;
 
 struct PlotData {
-  const Runner& r;
+  const RunRecord& r;
   const Summary& s;
   std::vector<double> t;
 };
@@ -385,8 +523,8 @@ Series line(const std::vector<double>& x, const std::vector<double>& y, const st
 }
 
 void add_events(Axes& ax, const PlotData& d) {
-  for (const auto& e : d.r.goal_events()) {
-    if (e.move_index < 0) continue;
+  for (const auto& e : d.r.events) {
+    if (e.move_index < 0 || !e.goal.changed) continue;
     plot::VLine v;
     v.x = e.t;
     v.color = move_color(e.move_index);
@@ -398,7 +536,8 @@ void add_events(Axes& ax, const PlotData& d) {
 }
 
 void add_target_markers(Axes& ax, const PlotData& d, int comp, bool base, bool velocity) {
-  for (const auto& e : d.r.goal_events()) {
+  for (const auto& e : d.r.events) {
+    if (!e.goal.changed || !ok(e.goal.status)) continue;
     plot::Marker m;
     m.x = e.t_via;
     m.size = 6;
@@ -408,17 +547,17 @@ void add_target_markers(Axes& ax, const PlotData& d, int comp, bool base, bool v
       m.label = "place B (via)";
     } else {
       m.color = move_color(e.move_index);
-      m.label = "target " + std::to_string(e.move_index + 1) + (e.kind == MoveKind::kPick ? " (pick)" : " (reach)");
+      m.label = "target " + std::to_string(e.move_index + 1) + (e.goal.pick ? " (pick)" : " (reach)");
     }
     if (velocity) {
-      if (e.kind != MoveKind::kPick || e.move_index < 0) continue;
-      m.y = e.velocity[comp];
+      if (!e.goal.pick || e.move_index < 0) continue;
+      m.y = e.goal.velocity[comp];
       m.label = "contact velocity";
     } else if (base) {
-      m.y = e.result.base_pose[comp];
+      m.y = e.goal.base_pose[comp];
       m.label = e.move_index < 0 ? "M-KMP base for B" : "M-KMP base " + std::to_string(e.move_index + 1);
     } else {
-      m.y = e.target[comp];
+      m.y = e.goal.target[comp];
     }
     ax.markers.push_back(m);
   }
@@ -437,8 +576,8 @@ std::vector<Axes> ee_world_row(const PlotData& d) {
   const char* names[] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {
     Axes a = time_axes(std::string("EE position ") + names[k] + " (W)", std::string(names[k]) + " [m]");
-    a.series.push_back(line(d.t, d.r.log().column(k_ref_px + k), "desired x_d", plot::color::kBlack, true));
-    a.series.push_back(line(d.t, d.r.log().column(k_ee_px + k), "actual x_a", plot::color::kBlue, false));
+    a.series.push_back(line(d.t, (*d.r.log).column(k_ref_px + k), "desired x_d", plot::color::kBlack, true));
+    a.series.push_back(line(d.t, (*d.r.log).column(k_ee_px + k), "actual x_a", plot::color::kBlue, false));
     add_events(a, d);
     add_target_markers(a, d, k, false, false);
     row.push_back(a);
@@ -451,8 +590,8 @@ std::vector<Axes> ee_arm_row(const PlotData& d) {
   const char* names[] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {
     Axes a = time_axes(std::string("EE position ") + names[k] + " in arm frame R", std::string(names[k]) + "_R [m]");
-    a.series.push_back(line(d.t, d.r.log().column(k_refr_x + k), "demonstrated (x_d rel. q_b,d)", plot::color::kBlack, true));
-    a.series.push_back(line(d.t, d.r.log().column(k_ee_rx + k), "actual", plot::color::kGreen, false));
+    a.series.push_back(line(d.t, (*d.r.log).column(k_refr_x + k), "demonstrated (x_d rel. q_b,d)", plot::color::kBlack, true));
+    a.series.push_back(line(d.t, (*d.r.log).column(k_ee_rx + k), "actual", plot::color::kGreen, false));
     add_events(a, d);
     row.push_back(a);
   }
@@ -465,8 +604,8 @@ std::vector<Axes> base_row(const PlotData& d) {
   const char* titles[] = {"Base x (W)", "Base y (W)", "Base yaw (W)"};
   for (int k = 0; k < 3; ++k) {
     Axes a = time_axes(titles[k], names[k]);
-    a.series.push_back(line(d.t, d.r.log().column(k_ref_bx + k), "desired q_b,d", plot::color::kBlack, true));
-    a.series.push_back(line(d.t, d.r.log().column(k_base_x + k), "actual q_b", plot::color::kOrange, false));
+    a.series.push_back(line(d.t, (*d.r.log).column(k_ref_bx + k), "desired q_b,d", plot::color::kBlack, true));
+    a.series.push_back(line(d.t, (*d.r.log).column(k_base_x + k), "actual q_b", plot::color::kOrange, false));
     add_events(a, d);
     add_target_markers(a, d, k, true, false);
     row.push_back(a);
@@ -479,8 +618,8 @@ std::vector<Axes> ee_vel_row(const PlotData& d) {
   const char* names[] = {"vx", "vy", "vz"};
   for (int k = 0; k < 3; ++k) {
     Axes a = time_axes(std::string("EE velocity ") + names[k] + " (W)", std::string(names[k]) + " [m/s]");
-    a.series.push_back(line(d.t, d.r.log().column(k_ref_vx + k), "desired", plot::color::kBlack, true));
-    a.series.push_back(line(d.t, d.r.log().column(k_ee_vx + k), "actual", plot::color::kVermillion, false, 1.2));
+    a.series.push_back(line(d.t, (*d.r.log).column(k_ref_vx + k), "desired", plot::color::kBlack, true));
+    a.series.push_back(line(d.t, (*d.r.log).column(k_ee_vx + k), "actual", plot::color::kVermillion, false, 1.2));
     add_events(a, d);
     add_target_markers(a, d, k, false, true);
     row.push_back(a);
@@ -513,13 +652,13 @@ Axes topdown(const PlotData& d) {
   a.xlabel = "x [m]";
   a.ylabel = "y [m]";
   a.equal_aspect = true;
-  const SimConfig& cfg = d.r.sim().config();
-  for (int i = 0; i < cfg.scene.count; ++i) {
-    const Box& b = cfg.scene.boxes[i];
-    if (!b.is_table) continue;
+  const skill::SkillConfig& cfg = d.r.config;
+  for (int i = 0; i < cfg.obstacles.count; ++i) {
+    const world::Obstacle& b = cfg.obstacles.boxes[static_cast<std::size_t>(i)];
+    if (b.kind != world::ObstacleKind::kTable) continue;
     a.rects.push_back({b.x_min, b.y_min, b.x_max, b.y_max, "#e8dcc8", "#a08060", "table"});
   }
-  const TickLog& log = d.r.log();
+  const TickLog& log = *d.r.log;
   a.series.push_back(line(log.column(k_ref_bx), log.column(k_ref_by), "base desired", plot::color::kBlack, true));
   a.series.push_back(line(log.column(k_base_x), log.column(k_base_y), "base actual", plot::color::kOrange, false, 2.0));
   a.series.push_back(line(log.column(k_ref_px), log.column(k_ref_py), "EE desired", plot::color::kGrey, true));
@@ -527,14 +666,14 @@ Axes topdown(const PlotData& d) {
   const std::size_t n = log.size();
   const std::size_t every = std::max<std::size_t>(1, static_cast<std::size_t>(4.0 / 1e-3));
   for (std::size_t i = 0; i < n; i += every) {
-    footprint(a, log[i][k_base_x], log[i][k_base_y], log[i][k_base_yaw], cfg.base_length, cfg.base_width,
+    footprint(a, log[i][k_base_x], log[i][k_base_y], log[i][k_base_yaw], cfg.footprint.length, cfg.footprint.width,
               plot::color::kOrange, 0.55);
   }
   if (n > 0) {
-    footprint(a, log[n - 1][k_base_x], log[n - 1][k_base_y], log[n - 1][k_base_yaw], cfg.base_length,
-              cfg.base_width, plot::color::kVermillion, 1.0);
+    footprint(a, log[n - 1][k_base_x], log[n - 1][k_base_y], log[n - 1][k_base_yaw], cfg.footprint.length,
+              cfg.footprint.width, plot::color::kVermillion, 1.0);
   }
-  const Scenario& sc = d.r.scenario();
+  const Scenario& sc = *d.r.scenario;
   plot::Marker ma;
   ma.x = sc.object_start[0];
   ma.y = sc.object_start[1];
@@ -542,10 +681,10 @@ Axes topdown(const PlotData& d) {
   ma.color = plot::color::kGreen;
   ma.label = "object start (A)";
   a.markers.push_back(ma);
-  if (sc.grasp) {
+  if (d.s.pick_required) {
     plot::Marker mb;
-    mb.x = sc.place[0];
-    mb.y = sc.place[1];
+    mb.x = d.s.place_point[0];
+    mb.y = d.s.place_point[1];
     mb.shape = 's';
     mb.color = "#555555";
     mb.label = "place B";
@@ -558,18 +697,18 @@ Axes topdown(const PlotData& d) {
     mf.label = "object final";
     a.markers.push_back(mf);
   }
-  for (const auto& e : d.r.goal_events()) {
-    if (e.move_index < 0) continue;
+  for (const auto& e : d.r.events) {
+    if (e.move_index < 0 || !e.goal.changed || !ok(e.goal.status)) continue;
     plot::Marker m;
-    m.x = e.target[0];
-    m.y = e.target[1];
+    m.x = e.goal.target[0];
+    m.y = e.goal.target[1];
     m.color = move_color(e.move_index);
     m.label = "target " + std::to_string(e.move_index + 1);
     m.size = 6;
     a.markers.push_back(m);
     plot::Marker mb = m;
-    mb.x = e.result.base_pose[0];
-    mb.y = e.result.base_pose[1];
+    mb.x = e.goal.base_pose[0];
+    mb.y = e.goal.base_pose[1];
     mb.shape = 's';
     mb.size = 4.5;
     mb.label = "M-KMP base " + std::to_string(e.move_index + 1);
@@ -580,7 +719,7 @@ Axes topdown(const PlotData& d) {
 
 }  // namespace
 
-bool write_report(const Runner& runner, const Summary& s, const std::string& dir, std::vector<std::string>* files,
+bool write_report(const RunRecord& runner, const Summary& s, const std::string& dir, std::vector<std::string>* files,
                   std::string* error) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -602,10 +741,10 @@ bool write_report(const Runner& runner, const Summary& s, const std::string& dir
   };
   if (!put("summary.md", summary_markdown(s)) || !put("summary.json", summary_json(s))) return false;
   const std::string csv = (fs::path(dir) / "log.csv").string();
-  if (!runner.log().write_csv(csv, error)) return false;
+  if (!runner.log->write_csv(csv, error)) return false;
   if (files) files->push_back(csv);
 
-  PlotData d{runner, s, runner.log().column(k_t)};
+  PlotData d{runner, s, runner.log->column(k_t)};
   const std::string subtitle = s.scenario + " | RMSE EE pos " + triple(s.rmse_ee_position) + " m, base " +
                                triple(s.rmse_base) + " | " + (s.success() ? "PASS" : "FAIL");
   auto fig = [&](const std::string& title, std::vector<Axes> panels, int cols) {

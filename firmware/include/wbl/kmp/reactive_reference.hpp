@@ -42,7 +42,11 @@ struct Goal {
   Vec3 ee_position = Vec3::Zero();          ///< [m] frame W
   double t_via = 0.0;                       ///< [s] T-KMP time at which the EE passes ee_position, in [t_1, t_N]
   GoalVelocity velocity = GoalVelocity::kDontCare;
-  Vec3 ee_velocity = Vec3::Zero();          ///< [m/s] frame W (kGiven only)
+  Vec3 ee_velocity = Vec3::Zero();          ///< [m/s] frame W (kGiven only), d p / d tau (reference time)
+  /// true: use base_pose for the via-point's base rows (the caller placed the base, e.g. projected the M-KMP pose
+  /// to a feasible one); false: Algorithm 1 step 2, the M-KMP pose for ee_position.
+  bool base_given = false;
+  BaseVec base_pose = BaseVec::Zero();      ///< [x m, y m, yaw rad] frame W (base_given only)
 };
 
 /// What one set_goal() did (for logs/tests).
@@ -76,7 +80,8 @@ class ReactiveReference {
   [[nodiscard]] Status start(double t0, const Vec3& ee0, const BaseVec& base0,
                              const Vec3& ee_velocity0 = Vec3::Zero()) noexcept;
 
-  /// Algorithm 1 steps 1-5 for a new or moved target: base pose from the M-KMP, one via-point (p, [v], base)
+  /// Algorithm 1 steps 1-5 for a new or moved target: base pose from the M-KMP (or goal.base_pose), one via-point
+  /// (p, [v], base)
   /// inserted or replaced, continuity anchor at t_now, T-KMP re-solved; one tick, no allocation. On any error the
   /// reference is unchanged. kInvalidArgument (id out of range, NaN/Inf), kOutOfDomain (t_via outside the span),
   /// kCapacityExceeded, kNotPositiveDefinite, kNotInitialized.

@@ -120,12 +120,13 @@ constexpr void arm_block(std::array<SignalSpec, N>& s, std::size_t head, std::ui
   }
 }
 
-constexpr std::array<SignalSpec, 24> make_arm_cmd() {
-  std::array<SignalSpec, 24> s{};
+constexpr std::array<SignalSpec, 25> make_arm_cmd() {
+  std::array<SignalSpec, 25> s{};
   s[0] = counter(0);
   s[1] = flag("HOLD", 8);
   arm_block(s, 2, 16, 240, 352);  // bytes 2..29 q, 30..43 dq, 44..57 tau; 58..61 reserved
-  s[23] = crc16(496);             // bytes 62..63
+  s[23] = flag("GRIPPER", 9);     // 1 = close the Franka Hand (grasp), 0 = open; kept while HOLD
+  s[24] = crc16(496);             // bytes 62..63
   return s;
 }
 
@@ -146,7 +147,7 @@ constexpr std::array<SignalSpec, 27> make_arm_state() {
 /// Signal index layout of each message (the order of the values array in encode_values/decode_values).
 namespace sig {
 inline constexpr int kArmCmdCounter = 0, kArmCmdHold = 1, kArmCmdQ = 2, kArmCmdDq = 9, kArmCmdTau = 16,
-                     kArmCmdChecksum = 23;
+                     kArmCmdGripper = 23, kArmCmdChecksum = 24;
 inline constexpr int kArmStCounter = 0, kArmStEcho = 1, kArmStValid = 2, kArmStHolding = 3, kArmStLatched = 4,
                      kArmStQ = 5, kArmStDq = 12, kArmStTau = 19, kArmStChecksum = 26;
 inline constexpr int kBaseCmdCounter = 0, kBaseCmdStop = 1, kBaseCmdVx = 2, kBaseCmdVy = 3, kBaseCmdWz = 4,
@@ -160,7 +161,7 @@ inline constexpr int kGwHbCounter = 0, kGwHbState = 1, kGwHbLatch = 2, kGwHbRxCo
 inline constexpr int kMaxSignals = 27;
 }  // namespace sig
 
-inline constexpr std::array<SignalSpec, 24> kArmCmdSignals = detail::make_arm_cmd();
+inline constexpr std::array<SignalSpec, 25> kArmCmdSignals = detail::make_arm_cmd();
 inline constexpr std::array<SignalSpec, 27> kArmStateSignals = detail::make_arm_state();
 inline constexpr std::array<SignalSpec, 6> kBaseCmdSignals = {{
     detail::counter(0),
@@ -221,7 +222,7 @@ inline constexpr std::array<MessageSpec, kMessageCount> kMessages = {{
     {"CLEAR", msg_id::kClear, 8, false, 0, 100'000, Node::kController, kClearSignals.data(), kClearSignals.size(),
      ChecksumKind::kCrc8, "Clears the gateway's latched stop (KEY must be 0xC1EA)."},
     {"ARM_CMD", msg_id::kArmCmd, 64, true, 1'000, 1'000, Node::kController, kArmCmdSignals.data(),
-     kArmCmdSignals.size(), ChecksumKind::kCrc16, "Arm joint impedance command q*, dq*, tau (HOLD = hold position)."},
+     kArmCmdSignals.size(), ChecksumKind::kCrc16, "Arm joint impedance command q*, dq*, tau (HOLD = hold position); GRIPPER = close the hand."},
     {"BASE_CMD", msg_id::kBaseCmd, 12, true, 2'000, 2'000, Node::kController, kBaseCmdSignals.data(),
      kBaseCmdSignals.size(), ChecksumKind::kCrc16, "Base body-frame twist (STOP = zero velocity now)."},
     {"ARM_STATE", msg_id::kArmState, 64, true, 1'000, 1'000, Node::kGateway, kArmStateSignals.data(),

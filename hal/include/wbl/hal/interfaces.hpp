@@ -32,11 +32,12 @@ class ArmIo {
   virtual Status write(const ArmCommand& cmd) noexcept = 0;
 };
 
-/// Target input from perception.
+/// Target input from perception (and the operator who says what to do with the object).
 class TargetInput {
  public:
   virtual ~TargetInput() = default;
-  /// Latest observation; kNotFound if nothing has been observed yet.
+  /// The oldest observation not read yet (each role's sequence number increments when its target changes);
+  /// kNotFound when nothing new has arrived. The skill takes at most one per control tick.
   virtual Status read(TargetObservation& out) noexcept = 0;
 };
 

@@ -44,6 +44,7 @@ struct ArmCommand {
   ArmArray dq;       ///< [rad/s] desired joint velocities dq_a*
   ArmArray tau;      ///< [Nm] commanded joint torques (impedance + gravity), link-side
   std::uint8_t hold; ///< 1 = hold the current position (safe state), ignore q/dq/tau
+  std::uint8_t gripper;  ///< 1 = close the gripper (grasp), 0 = open it; applied on change (the Franka Hand)
 };
 
 /// Arm joint state.
@@ -55,12 +56,28 @@ struct ArmState {
   std::uint8_t valid;  ///< 0 = no state
 };
 
-/// Target object as a perception system reports it (the bottle in the paper, tracked by OptiTrack).
+/// What a target observation is about (TargetObservation::role).
+enum class TargetRole : std::uint8_t {
+  kObject = 0,  ///< the object to reach or pick (the bottle in the paper, tracked by OptiTrack)
+  kPlace = 1,   ///< where the held object is to be put down (the paper's point B)
+};
+
+/// What the person wants done with an object target (TargetObservation::intent).
+enum class TargetIntent : std::uint8_t {
+  kDefault = 0,  ///< the skill decides: pick if it is a pick-and-place skill and holds nothing, else reach
+  kReach = 1,    ///< go there, do not grasp (the paper's first move in §3.3.2, every move in §3.3.3)
+  kPick = 2,     ///< grasp it there with the demonstrated contact velocity
+};
+
+/// A task target as perception (and the operator) report it: the object, or the place point.
 struct TargetObservation {
   TimeUs timestamp;       ///< [us] time of the observation
-  std::uint32_t sequence; ///< increments each time the reported target changes (a new goal for Algorithm 1)
-  double x, y, z;         ///< [m] object position, frame W
+  std::uint32_t sequence; ///< increments each time this role's target changes (a new goal for Algorithm 1)
+  double x, y, z;         ///< [m] position of the object's reference point (grasp height), frame W
   std::uint8_t valid;     ///< 0 = not tracked
+  std::uint8_t role;      ///< TargetRole
+  std::uint8_t intent;    ///< TargetIntent (kObject only)
+  TimeUs via_time;        ///< [us] requested arrival on the same clock as timestamp; 0 = the skill chooses
 };
 
 static_assert(std::is_trivially_copyable_v<BaseCommand> && std::is_standard_layout_v<BaseCommand>);

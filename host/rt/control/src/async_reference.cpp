@@ -21,10 +21,9 @@ Status AsyncReactiveReference::init(const kmp::ReactiveReference::Config& config
   return Status::kOk;
 }
 
-Status AsyncReactiveReference::start(double t0, const Vec3& ee0, const BaseVec& base0,
-                                     const Vec3& ee_velocity0) noexcept {
-  if (const Status s = refs_[0].start(t0, ee0, base0, ee_velocity0); !ok(s)) return s;
-  return refs_[1].start(t0, ee0, base0, ee_velocity0);
+Status AsyncReactiveReference::start(double t0, const Vec3& ee0, const BaseVec& base0) noexcept {
+  if (const Status s = refs_[0].start(t0, ee0, base0); !ok(s)) return s;
+  return refs_[1].start(t0, ee0, base0);
 }
 
 bool AsyncReactiveReference::begin_tick(double t_ref) noexcept {
@@ -45,7 +44,7 @@ Status AsyncReactiveReference::sample(double t, ReferenceSample& out) const noex
   return refs_[static_cast<std::size_t>(reading_local_)].sample(t, out);
 }
 
-Status AsyncReactiveReference::update(double t_anchor, const kmp::Goal& goal) noexcept {
+Status AsyncReactiveReference::update(double t_anchor, const kmp::Goal& goal, kmp::GoalResult*) noexcept {
   Request& r = requests_.write_slot();
   r.seq = next_seq_++;
   r.t_anchor = t_anchor;

@@ -106,6 +106,32 @@ kmp::KmpConfig mkmp_config() noexcept {
   return c;
 }
 
+void make_model_image(model::ModelImage& out) noexcept {
+  out = model::ModelImage{};
+  out.tkmp_hyper = tkmp_config().hyper;
+  out.mkmp_hyper = mkmp_config().hyper;
+  make_tkmp_reference(out.tkmp);
+  make_mkmp_reference(out.mkmp);
+  constexpr double kPick = 18.0;
+  const TkmpOutput at_pick = task_state(kPick);
+  out.task.t_pick = kPick;
+  out.task.t_place = 24.0;
+  out.task.duration = kDuration;
+  out.task.pick_position = at_pick.segment<3>(tkmp_index::kPos);
+  out.task.place_position = task_state(24.0).segment<3>(tkmp_index::kPos);
+  out.task.contact_velocity = at_pick.segment<3>(tkmp_index::kVel);
+  out.task.base_at_pick = at_pick.segment<3>(tkmp_index::kBase);
+  out.task.demo_count = 1;
+  out.task.gmm_components = 1;
+}
+
+skill::SkillConfig skill_config() noexcept {
+  skill::SkillConfig c;
+  c.grasp = false;
+  c.obstacles = world::ObstacleMap{};
+  return c;
+}
+
 Plant::Plant() noexcept {
   base_io_.p = this;
   arm_io_.p = this;

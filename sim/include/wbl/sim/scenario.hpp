@@ -1,50 +1,53 @@
 #pragma once
 /// @file scenario.hpp
-/// User-editable scenario files (host side). Line-based `key = value` format, `#` starts a comment, one setting per
-/// line, `move` may repeat. Every error names the file, the line and the field. Example and reference:
+/// Scenario files (host side): the world and the person for one simulated run, plus optional overrides of the
+/// skill configuration. Line-based `key = value`, `#` starts a comment, `move`, `table` and `wall` may repeat, any
+/// other key at most once. Every error names the file, the line and the field. Reference:
 /// host/data/scenarios/README.md.
 ///
-///   name          = reactive_pick_and_place       # identifier (output folder name)
+///   name          = reactive_pick_and_place       # identifier (output folder name: letters, digits, _ - .)
 ///   description   = free text
-///   duration      = 31.0                          # [s] simulated time
+///   duration      = 31.0                          # [s] simulated time, (0, 600]
 ///   model         = ../model/default.wblm         # model file, relative to the scenario file (optional)
-///   base_tracking = on                            # on|off: HQP secondary task tracks the learned base pose
-///   grasp         = on                            # on|off: close the gripper at a pick target, open at `place`
-///   place         = 3.73 0.97 0.93                # [m] W: place point B (object reference point)
-///   object_start  = 3.687 0.423 0.93              # [m] W: where the object stands at t = 0 (pick A)
+///   skill         = ../model/default.wbls         # skill file (optional; default: the model's name with .wbls)
+///   # the world
+///   object_start  = 3.687 0.423 0.93              # [m] W: the object at t = 0 (perception reports it from t = 0)
 ///   base_start    = 0 0 0                         # [m m rad] W: initial base pose
 ///   arm_lag       = 0                             # [s] first-order lag of the simulated arm joint loop
-///   grasp_tolerance = 0.02                        # [m]
-///   time_scale    = 0.84                          # [-] T-KMP time runs at this rate: tau = tau_0 + time_scale * t
-///                                                 #     (< 1 = slower than the demonstration)
-///   place_time    = 27.0                          # [s] EE at `place` at this time: a place via-point (velocity
-///                                                 #     don't care) is added at the start (optional, grasp runs)
-///   tkmp_length_scale = 2.0                       # [s] override the model's T-KMP kernel length (optional)
-///   mkmp_length_scale = 0.3                       # [m] override the model's M-KMP kernel length (optional)
-///   base_weight   = 1.0                           # HQP level-2 weight of the base-pose rows (paper: 1)
-///   posture_weight = 1.0                          # HQP level-2 weight of the arm-posture rows (paper: 1)
-///   move = <t> <x> <y> <z> via <t_via> reach|pick [velocity <vx> <vy> <vz>]
-///          # at time t [s] the human moves the object to (x, y, z) [m] W; the EE should be there at t_via [s]
-///          # (T-KMP time), `reach` = position via-point with velocity "don't care", `pick` = position + the
-///          # demonstrated contact velocity (model metadata) or the given velocity [m/s] W.
-#include <array>
+///   table = <x_min> <x_max> <y_min> <y_max> <top> # [m] W: replaces the skill's obstacle map by the tables and
+///   wall  = <x_min> <x_max> <y_min> <y_max> <top> #     walls given here (all of them, in file order)
+///   # the person
+///   place = <x> <y> <z> [via <t>]                 # [m] W: put the object there [arriving at t, s]
+///   move  = <t> <x> <y> <z> [via <t_via>] [reach|pick]
+///          # at time t [s] the person moves the object to (x, y, z) [m] W and asks the robot to reach it or pick
+///          # it (default: the skill decides), optionally by t_via [s] (default: the skill's timing)
+///   # skill overrides: any key of the skill configuration (wbl skill --keys), e.g.
+///   time_rate     = 0.83
+///   base_weight   = 10
 #include <string>
 #include <vector>
 
+#include "wbl/hal/messages.hpp"
+#include "wbl/skill/skill_config.hpp"
 #include "wbl/types.hpp"
+#include "wbl/world/obstacle_map.hpp"
 
 namespace wbl::sim {
 
-enum class MoveKind { kReach, kPick };
-
+/// The person moves the object.
 struct ScenarioMove {
-  double t = 0.0;                ///< [s] when the human moves the object
+  double t = 0.0;                ///< [s] when
   Vec3 position = Vec3::Zero();  ///< [m] new object position, frame W
-  double t_via = 0.0;            ///< [s] T-KMP time at which the EE should reach it
-  MoveKind kind = MoveKind::kReach;
-  bool has_velocity = false;     ///< pick with an explicit velocity instead of the model's contact velocity
-  Vec3 velocity = Vec3::Zero();  ///< [m/s] frame W
+  double t_via = 0.0;            ///< [s] requested arrival, 0 = the skill chooses
+  hal::TargetIntent intent = hal::TargetIntent::kDefault;
   int line = 0;                  ///< source line (for messages)
+};
+
+/// One skill-configuration override (applied by apply_overrides()).
+struct SkillOverride {
+  std::string key;
+  std::string value;
+  int line = 0;
 };
 
 struct Scenario {
@@ -52,21 +55,23 @@ struct Scenario {
   std::string name;
   std::string description;
   double duration = 0.0;         ///< [s]
-  std::string model;             ///< resolved model path ("" = use the default)
-  bool base_tracking = true;
-  bool grasp = true;
-  Vec3 place{3.73, 0.97, 0.93};
+  std::string model;             ///< resolved model path ("" = the default)
+  std::string skill;             ///< resolved skill file path ("" = next to the model)
+  // The world.
   Vec3 object_start{3.687, 0.423, 0.93};
   BaseVec base_start = BaseVec::Zero();
   double arm_lag = 0.0;
-  double grasp_tolerance = 0.02;
-  double time_scale = 1.0;       ///< [-] d tau / d t
-  double place_time = -1.0;      ///< [s] < 0 = no place via-point
-  double base_weight = 1.0;      ///< HQP level-2 base-tracking row weight
-  double posture_weight = 1.0;   ///< HQP level-2 arm-posture row weight
-  double tkmp_length_scale = 0.0;  ///< [s] > 0 overrides the model's T-KMP kernel length
-  double mkmp_length_scale = 0.0;  ///< [m] > 0 overrides the model's M-KMP kernel length
-  std::vector<ScenarioMove> moves;  ///< sorted by t (checked)
+  bool obstacles_given = false;       ///< table/wall lines replace the skill's obstacle map
+  world::ObstacleMap obstacles{};
+  std::vector<int> obstacle_lines;    ///< source line of each obstacle
+  // The person.
+  bool has_place = false;
+  Vec3 place = Vec3::Zero();
+  double place_via = 0.0;        ///< [s] 0 = the skill chooses
+  int place_line = 0;
+  std::vector<ScenarioMove> moves;  ///< strictly increasing t (checked)
+  // Skill overrides, in file order.
+  std::vector<SkillOverride> overrides;
 };
 
 struct ScenarioResult {
@@ -75,9 +80,27 @@ struct ScenarioResult {
   Scenario scenario;
 };
 
-/// Parses scenario text; `file` is used in messages and to resolve a relative `model`.
+/// Parses scenario text; `file` is used in messages and to resolve relative paths. Handles LF, CRLF and CR line
+/// ends and a UTF-8 byte-order mark.
 [[nodiscard]] ScenarioResult parse_scenario(const std::string& text, const std::string& file);
-/// Reads and parses a file.
+/// Reads (a regular file of at most 1 MiB) and parses.
 [[nodiscard]] ScenarioResult load_scenario(const std::string& path);
+
+/// Applies the scenario's overrides (and its obstacles) to `config`, then validates it against the skill field
+/// table. false + *error ("<file>:<line>: <key>: ...") on an unknown key, a malformed value or a value out of range.
+[[nodiscard]] bool apply_overrides(const Scenario& scenario, skill::SkillConfig& config, std::string* error);
+
+/// Checks the scenario against the world it runs in (after the overrides): the base starts clear of every
+/// obstacle, the object and every target lie inside the room and not inside an obstacle below its top, every time
+/// is before the end of the run. false + *error naming the line and the field.
+[[nodiscard]] bool check_world(const Scenario& scenario, const skill::SkillConfig& config, std::string* error);
+
+/// True if the base footprint at `pose` [x m, y m, yaw rad] overlaps the box (separating-axis test, exact).
+[[nodiscard]] bool footprint_overlaps(const BaseVec& pose, const world::Footprint& footprint,
+                                      const world::Obstacle& box);
+
+/// "key = value" for every skill field whose value differs from `reference` (the run summary names them).
+[[nodiscard]] std::vector<std::string> describe_differences(const skill::SkillConfig& config,
+                                                            const skill::SkillConfig& reference);
 
 }  // namespace wbl::sim

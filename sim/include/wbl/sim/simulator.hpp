@@ -10,16 +10,18 @@
 ///   sim.base_io().write(cmd_b); sim.arm_io().write(cmd_a);   // any time during the tick
 ///   sim.step();                                              // advances physics and time by one step
 ///   sim.base_io().read(state_b); sim.arm_io().read(state_a); sim.target_input().read(obs);
+#include <array>
 #include <cstdint>
 #include <memory>
 
 #include "wbl/hal/interfaces.hpp"
 #include "wbl/kinematics/whole_body.hpp"
 #include "wbl/sim/base_shaper.hpp"
-#include "wbl/sim/scene.hpp"
+#include "wbl/sim/observation_queue.hpp"
 #include "wbl/sim/sim_clock.hpp"
 #include "wbl/status.hpp"
 #include "wbl/types.hpp"
+#include "wbl/world/obstacle_map.hpp"
 
 namespace wbl::sim {
 
@@ -40,13 +42,14 @@ struct SimConfig {
   ArmVec arm_start = ArmVec::Zero();       ///< [rad] initial joints (default: set to panda::kQReady by defaults())
   double arm_lag_s = 0.0;                  ///< [s] first-order lag of the joint servo (0 = reaches q* each step, within limits)
   hal::TimeUs arm_watchdog_us = 100000;    ///< [us] no arm command for this long -> hold
-  // Object
+  // Object and gripper
   Vec3 object_start{3.687, 0.423, 0.93};   ///< [m] object reference point in W (pick A, grasp height)
-  double grasp_tolerance = 0.02;           ///< [m] EE-object distance at which the gripper closes
-  double release_tolerance = 0.03;         ///< [m] EE-place distance below which the gripper opens (closest approach)
-  Scene scene{};
+  /// [m] a closing gripper takes the object when the EE is at most this far from the object's reference point
+  /// (the Franka Hand's fingers open 80 mm: a few cm of misalignment still grasp)
+  double capture_tolerance = 0.03;
+  world::ObstacleMap obstacles{};          ///< tables and walls (the skill configuration's map)
   [[nodiscard]] Status validate() const noexcept;
-  /// Paper defaults: scene, arm at the libfranka ready pose, base at the origin.
+  /// Paper defaults: the paper's lab, arm at the libfranka ready pose, base at the origin.
   [[nodiscard]] static SimConfig defaults() noexcept;
 };
 
@@ -65,7 +68,7 @@ struct ObjectState {
   Vec3 position = Vec3::Zero();       ///< [m] reference point, frame W
   std::uint32_t sequence = 0;         ///< increments when the human moves the object
   bool grasped = false;
-  bool placed = false;                ///< released at least once after a grasp
+  bool placed = false;                ///< released by the gripper at least once after a grasp
   double grasp_time = -1.0;           ///< [s] time of the (last) grasp, -1 = none
   Vec3 grasp_ee_velocity = Vec3::Zero();  ///< [m/s] EE velocity at the grasp instant, frame W
   double release_time = -1.0;         ///< [s]
@@ -102,8 +105,9 @@ class SimArmIo final : public hal::ArmIo {
   Simulator& sim_;
 };
 
-/// hal::TargetInput of the simulator: the object's position as perception reports it; `sequence` increments when
-/// the human moves the object (not when the robot carries it).
+/// hal::TargetInput of the simulator: perception and the person. Each observation the scenario's person makes (the
+/// object at t = 0, every move, the place point) is queued and read once, oldest first; the object's `sequence`
+/// increments when the person moves it (not when the robot carries it).
 class SimTargetInput final : public hal::TargetInput {
  public:
   explicit SimTargetInput(Simulator& s) noexcept : sim_(s) {}
@@ -134,11 +138,13 @@ class Simulator {
   [[nodiscard]] SimArmIo& arm_io() noexcept { return arm_io_; }
   [[nodiscard]] SimTargetInput& target_input() noexcept { return target_in_; }
 
-  // ---- Scenario hooks (the human) -----------------------------------------------------------------------------
-  /// The human moves the object to p (frame W): it is released if grasped and the sequence increments.
-  void move_object(const Vec3& p) noexcept;
-  /// Which point the gripper closes on: pick enabled and the place point B (object reference point, frame W).
-  void set_grasp_plan(bool pick_enabled, const Vec3& place) noexcept;
+  // ---- Scenario hooks (the person) ----------------------------------------------------------------------------
+  /// The person moves the object to p (frame W; taken out of the hand if held), asking the robot to reach or pick
+  /// it (by via_time [us], 0 = whenever the skill chooses): one observation is queued.
+  void move_object(const Vec3& p, hal::TargetIntent intent = hal::TargetIntent::kDefault,
+                   hal::TimeUs via_time = 0) noexcept;
+  /// The person asks for the object to be put at p (frame W) [by via_time]: one place observation is queued.
+  void request_place(const Vec3& p, hal::TimeUs via_time = 0) noexcept;
 
   // ---- Ground truth ---------------------------------------------------------------------------------------------
   [[nodiscard]] const SimConfig& config() const noexcept { return cfg_; }
@@ -158,6 +164,7 @@ class Simulator {
   /// [m] min over tables of (EE height - table top) while the EE is above the table's footprint (1e9 = never).
   [[nodiscard]] double min_ee_table_height() const noexcept { return min_ee_table_height_; }
   [[nodiscard]] bool arm_holding() const noexcept { return arm_hold_; }
+  [[nodiscard]] bool gripper_closed() const noexcept { return gripper_closed_; }
 
  private:
   friend class SimBaseIo;
@@ -194,9 +201,9 @@ class Simulator {
   bool ee_init_ = false;
   ObjectState obj_{};
   Vec3 grasp_offset_ = Vec3::Zero();
-  bool pick_enabled_ = false;
-  Vec3 place_ = Vec3::Zero();
-  double prev_place_dist_ = 1e9;
+  bool gripper_closed_ = false;
+  std::uint32_t place_sequence_ = 0;
+  ObservationQueue observations_{};
   ContactStats contacts_{};
   ArmLimitStats arm_limits_{};
   double min_ee_table_height_ = 1e9;

@@ -29,11 +29,13 @@ struct EmulatorConfig {
   double duration_s = 0.0;        ///< [s] simulated time to run (0 = until stopped or idle)
   double idle_exit_s = 5.0;       ///< [s] wall: exit when no frame arrived for this long after the first (0 = never)
   int resend_wall_ms = 50;        ///< [ms] lock-step: state re-send period while waiting for a command
-  // Scenario (the human's object moves and the grasp plan), applied to the plant at simulated times.
-  bool grasp = false;
+  // The scenario's person (object moves, the place request), applied to the plant at simulated times. The gripper
+  // follows the controller's ARM_CMD GRIPPER bit.
+  bool has_place = false;
   Vec3 place = Vec3::Zero();
+  double place_via = 0.0;
   std::vector<sim::ScenarioMove> moves;
-  /// Copies the plant-side settings of a scenario (start poses, arm lag, grasp plan, moves, duration).
+  /// Copies the plant-side settings of a scenario (start poses, arm lag, the person's requests, duration).
   void apply_scenario(const sim::Scenario& s);
 };
 

@@ -3,9 +3,8 @@
 /// The reactive update (ReactiveReference::set_goal: M-KMP, via-point + continuity anchor, Schur re-solve) on a
 /// non-real-time worker thread, handed to the 1 kHz tick without a lock.
 ///
-/// Why a thread: callgrind measures set_goal at ~4.5-5.1 million instructions for N = 100 reference points
-/// (tools/ci/callgrind_budget.sh --synthetic), above the 2,000,000-instruction budget of an in-tick update (issue 6
-/// item 3). The tick itself stays at the normal-tick cost: it only samples the reference in force and, when an
+/// Why a thread: on a machine where set_goal does not fit the tick budget, the robot can compute it off the tick
+/// (the skill's inline port is the default; `wbl run --hal socketcan --async-update` selects this one). The tick itself stays at the normal-tick cost: it only samples the reference in force and, when an
 /// update is finished, switches to it (two atomic operations).
 ///
 /// Structure: two complete references (each its own T-KMP; the M-KMP is read-only and shared). The tick reads the
@@ -27,12 +26,12 @@
 
 #include "wbl/kmp/kmp.hpp"
 #include "wbl/kmp/reactive_reference.hpp"
-#include "wbl/rt/reference_port.hpp"
+#include "wbl/skill/reference_port.hpp"
 #include "wbl/rt/triple_buffer.hpp"
 
 namespace wbl::rt {
 
-class AsyncReactiveReference final : public ReferencePort {
+class AsyncReactiveReference final : public skill::ReferencePort {
  public:
   /// Worker-side counters (read them from the worker thread, or after it stopped).
   struct WorkerStats {
@@ -54,14 +53,14 @@ class AsyncReactiveReference final : public ReferencePort {
   [[nodiscard]] Status init(const kmp::ReactiveReference::Config& config, kmp::Tkmp& a, kmp::Tkmp& b,
                             const kmp::Mkmp& mkmp) noexcept;
   /// ReactiveReference::start on both instances. Before the worker starts.
-  [[nodiscard]] Status start(double t0, const Vec3& ee0, const BaseVec& base0,
-                             const Vec3& ee_velocity0 = Vec3::Zero()) noexcept;
+  [[nodiscard]] Status start(double t0, const Vec3& ee0, const BaseVec& base0) noexcept override;
 
   // ---- tick side (the real-time thread) ----
   bool begin_tick(double t_ref) noexcept override;
   [[nodiscard]] Status sample(double t, ReferenceSample& out) const noexcept override;
-  /// Queues the update (latest wins) and wakes the worker. Wait-free except for the futex wake. kOk = queued.
-  [[nodiscard]] Status update(double t_anchor, const kmp::Goal& goal) noexcept override;
+  /// Queues the update (latest wins) and wakes the worker. Wait-free except for the futex wake. kOk = queued;
+  /// *result is not filled (the worker reports the outcome in worker_stats()).
+  [[nodiscard]] Status update(double t_anchor, const kmp::Goal& goal, kmp::GoalResult* result) noexcept override;
   [[nodiscard]] bool synchronous() const noexcept override { return false; }
   [[nodiscard]] const TickStats& tick_stats() const noexcept { return tick_stats_; }
 

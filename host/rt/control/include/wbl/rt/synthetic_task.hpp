@@ -10,7 +10,8 @@
 #include "wbl/kinematics/whole_body.hpp"
 #include "wbl/kmp/kmp.hpp"
 #include "wbl/kmp/reactive_reference.hpp"
-#include "wbl/rt/control_tick.hpp"
+#include "wbl/model/model.hpp"
+#include "wbl/skill/skill_config.hpp"
 
 namespace wbl::rt::synthetic {
 
@@ -26,6 +27,12 @@ void make_tkmp_reference(kmp::TkmpReference& out) noexcept;
 void make_mkmp_reference(kmp::MkmpReference& out) noexcept;
 [[nodiscard]] kmp::KmpConfig tkmp_config() noexcept;
 [[nodiscard]] kmp::KmpConfig mkmp_config() noexcept;
+/// The synthetic task as a model (both references, hyper-parameters, task metadata: pick point on the path at
+/// t = 18 s) for the skill. ModelImage is ~110 KB: pass static or heap storage.
+void make_model_image(model::ModelImage& out) noexcept;
+/// The skill configuration of the synthetic task: a reaching skill (no grasp), no obstacles (the task drives
+/// through the paper's lab table).
+[[nodiscard]] skill::SkillConfig skill_config() noexcept;
 
 /// Kinematic plant: the base integrates the commanded body twist, the arm follows q* exactly. Valid states.
 class Plant final {
@@ -56,38 +63,30 @@ class Plant final {
   ArmIo arm_io_;
 };
 
-/// Target input whose observation the test/driver sets; sequence increments on every move().
+/// Target input the test/driver scripts: every move() queues one object observation (sequence + 1), read once.
 class ScriptedTarget final : public hal::TargetInput {
  public:
   Status read(hal::TargetObservation& out) noexcept override {
-    if (!obs_.valid) return Status::kNotFound;
+    if (!pending_) return Status::kNotFound;
     out = obs_;
+    pending_ = false;
     return Status::kOk;
   }
-  void move(const Vec3& p, hal::TimeUs t) noexcept {
+  /// The object moves to p at time t [us]; the robot is asked to reach it by via_time [us] (0 = the skill chooses).
+  void move(const Vec3& p, hal::TimeUs t, hal::TimeUs via_time = 0) noexcept {
     obs_.x = p.x(); obs_.y = p.y(); obs_.z = p.z();
     obs_.timestamp = t;
     obs_.valid = 1;
+    obs_.role = static_cast<std::uint8_t>(hal::TargetRole::kObject);
+    obs_.intent = static_cast<std::uint8_t>(hal::TargetIntent::kReach);
+    obs_.via_time = via_time;
     ++obs_.sequence;
+    pending_ = true;
   }
 
  private:
   hal::TargetObservation obs_{};
-};
-
-/// Goal policy of the synthetic task: every observation becomes goal 0, a reach via-point at t_via.
-class FixedViaPolicy final : public GoalPolicy {
- public:
-  explicit FixedViaPolicy(double t_via) noexcept : t_via_(t_via) {}
-  bool goal_for(const hal::TargetObservation& obs, double, kmp::Goal& goal) noexcept override {
-    goal = kmp::Goal{};
-    goal.id = 0;
-    goal.ee_position = Vec3(obs.x, obs.y, obs.z);
-    goal.t_via = t_via_;
-    goal.velocity = kmp::GoalVelocity::kDontCare;
-    return true;
-  }
-  double t_via_;
+  bool pending_ = false;
 };
 
 }  // namespace wbl::rt::synthetic

@@ -1,48 +1,38 @@
 #pragma once
 /// @file runner.hpp
-/// One scenario run, tick by tick: the simulator (plant, HAL) in closed loop with the firmware's Algorithm 1
-/// (ReactiveReference: M-KMP -> via-point -> T-KMP) and the whole-body Controller (HQP). Per tick:
-///   read HAL (base, arm, target) -> target sequence changed? -> set_goal (Algorithm 1 steps 1-5)
-///   -> sample(tau) (step 6) -> Controller::step -> commands to the HAL -> log row -> simulator step.
-/// The reference clock tau = tau_0 + time_scale * t never stops (no clock stop, no reference jump: the
-/// ReactiveReference's continuity anchor keeps xi(tau_now) unchanged across updates).
+/// One scenario run, tick by tick: the simulator (plant, world and the scenario's person) around the firmware's
+/// reactive skill (wbl::skill::Skill: Algorithm 1, HQP, impedance, gripper), plus logging. The runner adds no
+/// behaviour: what the robot does is decided in the skill, exactly as on the robot (host/rt ControlTick drives the
+/// same step). Per tick:
+///   the person: moves due at this time -> Simulator::move_object (perception queues the observation)
+///   HAL read (base, arm, at most one target observation) -> Skill::control -> HAL write (base, arm + gripper)
+///   -> Skill::update (Algorithm 1 for the observation, anchored at the next tick) -> log row -> physics step.
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "wbl/control/controller.hpp"
-#include "wbl/kmp/reactive_reference.hpp"
+#include "wbl/kmp/kmp.hpp"
 #include "wbl/sim/run/model_data.hpp"
+#include "wbl/sim/run/run_record.hpp"
 #include "wbl/sim/run/tick_log.hpp"
 #include "wbl/sim/scenario.hpp"
 #include "wbl/sim/simulator.hpp"
+#include "wbl/skill/skill.hpp"
 
 namespace wbl::sim::run {
 
-/// One Algorithm-1 update (the human moved the object, or the start/place goals).
-struct GoalEvent {
-  double t = 0.0;               ///< [s] sim time of the update
-  double tau = 0.0;             ///< [s] reference time
-  int move_index = -1;          ///< scenario move (0-based); -1 = the place goal
-  int goal_id = 0;
-  Vec3 target = Vec3::Zero();   ///< [m] W, as perception reported it
-  MoveKind kind = MoveKind::kReach;
-  double t_via = 0.0;           ///< [s] sim time at which the EE should be there
-  Vec3 velocity = Vec3::Zero(); ///< [m/s] W, requested at the via-point (pick only)
-  Status status = Status::kOk;
-  kmp::GoalResult result{};     ///< M-KMP base pose etc.
-  double jump_position = 0.0;   ///< [m] |x_d(tau+) - x_d(tau-)| across the update (continuity check)
-  double jump_velocity = 0.0;   ///< [m/s]
+/// The skill configuration a scenario runs with, the same in simulation and on the robot: the skill file
+/// (scenario.skill if given, else the model's), then the scenario's overrides, checked against the world.
+struct RunSkill {
+  skill::SkillConfig config{};
+  std::vector<std::string> overrides;  ///< "key = value" of every field the scenario changed
+  std::string file;                    ///< the skill file, or "built-in defaults"
 };
+[[nodiscard]] bool make_run_skill(const Scenario& scenario, const ModelData& model, RunSkill& out, std::string* error);
 
 struct RunOptions {
   bool keep_log = true;   ///< keep every row in memory (report, CSV); false = hash only (benchmarks)
   hal::TimeUs step_us = 1000;
-  /// External plant HAL (the real robot, e.g. hal::socketcan::GatewayClient to the gateway or its emulator): the
-  /// controller reads state from and writes commands to it; the simulator still runs as the local twin (perception,
-  /// scenario events, ground-truth log) and receives the same commands. nullptr = the simulator is the plant.
-  hal::BaseIo* base_io = nullptr;
-  hal::ArmIo* arm_io = nullptr;
 };
 
 class Runner {
@@ -52,7 +42,9 @@ class Runner {
   Runner(const Runner&) = delete;
   Runner& operator=(const Runner&) = delete;
 
-  /// Builds the simulator, the KMPs (O(n^3) init) and the controller. false + *error on any failure.
+  /// The skill configuration = the model's skill file (or scenario.skill) + the scenario's overrides; then the
+  /// simulator (its scene is the skill's obstacle map), the skill (O(n^3) KMP init) and its start at the measured
+  /// state. false + *error on any failure (file, line and field where there is one).
   [[nodiscard]] bool setup(const Scenario& scenario, const ModelData& model, const RunOptions& options,
                            std::string* error);
   [[nodiscard]] bool done() const noexcept { return tick_ >= n_ticks_; }
@@ -66,55 +58,47 @@ class Runner {
   [[nodiscard]] const TickRow& last_row() const noexcept { return row_; }
   [[nodiscard]] const TickLog& log() const noexcept { return log_; }
   [[nodiscard]] const LogHash& hash() const noexcept { return hash_; }
-  [[nodiscard]] const std::vector<GoalEvent>& goal_events() const noexcept { return events_; }
+  [[nodiscard]] const std::vector<RunEvent>& events() const noexcept { return events_; }
   [[nodiscard]] const Simulator& sim() const noexcept { return sim_; }
   [[nodiscard]] Simulator& sim() noexcept { return sim_; }
   [[nodiscard]] const Scenario& scenario() const noexcept { return scenario_; }
-  [[nodiscard]] const control::Controller& controller() const noexcept { return *controller_; }
+  [[nodiscard]] const skill::Skill& skill() const noexcept { return *skill_; }
+  [[nodiscard]] const control::Controller& controller() const noexcept { return skill_->controller(); }
   [[nodiscard]] const ModelData& model() const noexcept { return *model_; }
-  [[nodiscard]] double tau0() const noexcept { return tau0_; }
-  [[nodiscard]] double tau_end() const noexcept { return tau_end_; }
-  /// Counters over the run.
-  struct Counters {
-    std::uint64_t safe_stop_ticks = 0;
-    std::uint64_t limits_conflict_ticks = 0;
-    std::uint64_t iteration_limit_ticks = 0;
-    std::uint64_t resync_ticks = 0;
-    std::uint64_t torque_saturated_ticks = 0;
-    std::uint64_t eigen_assert_ticks = 0;
-    std::uint64_t reference_errors = 0;
-    int max_hqp_iterations = 0;
-    double mean_hqp_iterations = 0.0;
-  };
-  [[nodiscard]] const Counters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const skill::SkillConfig& skill_config() const noexcept { return skill_config_; }
+  /// The scenario's overrides of the skill file, as "key = value" (named in the run summary).
+  [[nodiscard]] const std::vector<std::string>& overrides() const noexcept { return overrides_; }
+  [[nodiscard]] const skill::SkillOutput& last_output() const noexcept { return out_; }
+  /// What the skill read in the last tick (replay tests feed it to the robot's tick).
+  [[nodiscard]] const skill::SkillInput& last_input() const noexcept { return in_; }
+  [[nodiscard]] const skill::SkillCounters& counters() const noexcept { return skill_->counters(); }
+  /// The finished run for the report (references this runner's scenario and log).
+  [[nodiscard]] RunRecord record() const;
 
  private:
-  [[nodiscard]] double tau_of(double t) const noexcept { return tau0_ + scenario_.time_scale * t; }
-  Status apply_goal(double t, int move_index, const Vec3& target);
+  void write_row() noexcept;
 
   Scenario scenario_{};
   RunOptions options_{};
   const ModelData* model_ = nullptr;
+  skill::SkillConfig skill_config_{};
+  std::vector<std::string> overrides_;
+  std::string skill_file_;
   Simulator sim_;
   std::unique_ptr<kmp::Tkmp> tkmp_;
   std::unique_ptr<kmp::Mkmp> mkmp_;
-  kmp::ReactiveReference reference_{};
-  std::unique_ptr<control::Controller> controller_;
-  control::ControllerOutput out_{};
+  std::unique_ptr<skill::Skill> skill_;
+  skill::SkillInput in_{};
+  skill::SkillOutput out_{};
   std::size_t tick_ = 0;
   std::size_t n_ticks_ = 0;
-  double tau0_ = 0.0, tau_end_ = 0.0;
   std::size_t next_move_ = 0;
-  std::uint32_t last_sequence_ = 0;
-  int active_move_ = -1;
-  Status last_goal_status_ = Status::kOk;
-  bool goal_update_this_tick_ = false;
+  std::uint32_t last_object_sequence_ = 0;
+  int last_move_index_ = -1;
   TickRow row_{};
   TickLog log_;
   LogHash hash_;
-  std::vector<GoalEvent> events_;
-  Counters counters_{};
-  double hqp_iter_sum_ = 0.0;
+  std::vector<RunEvent> events_;
 };
 
 }  // namespace wbl::sim::run

@@ -13,9 +13,10 @@ namespace wbl::sim::run {
 // X(name, description-with-unit-and-frame)
 #define WBL_TICK_COLUMNS(X)                                                                  \
   X(t, "[s] simulation time")                                                                \
-  X(tau, "[s] T-KMP (reference) time = time_scale * t")                                      \
+  X(tau, "[s] T-KMP (reference) time; advances by time_rate per second of t")                  \
   X(ref_px, "[m] desired EE position x_d, W") X(ref_py, "") X(ref_pz, "")                    \
-  X(ref_vx, "[m/s] desired EE velocity, W") X(ref_vy, "") X(ref_vz, "")                      \
+  X(ref_vx, "[m/s] desired EE velocity in run time (d p / d tau x time_rate), W")             \
+  X(ref_vy, "") X(ref_vz, "")                                                                \
   X(ref_bx, "[m] desired base pose q_b,d, W") X(ref_by, "") X(ref_byaw, "[rad]")             \
   X(ee_px, "[m] actual EE (hand TCP) position, W") X(ee_py, "") X(ee_pz, "")                 \
   X(ee_vx, "[m/s] actual EE velocity, W") X(ee_vy, "") X(ee_vz, "")                          \
@@ -37,15 +38,17 @@ namespace wbl::sim::run {
   X(obj_x, "[m] object position, W") X(obj_y, "") X(obj_z, "")                               \
   X(obj_grasped, "1 = in the gripper")                                                       \
   X(obj_seq, "target sequence number (human moves)")                                        \
-  X(goal_update, "1 = Algorithm 1 ran this tick (set_goal)")                                 \
-  X(goal_status, "wbl::Status of the last set_goal (0 = ok)")                                \
+  X(goal_update, "1 = Algorithm 1 updated the T-KMP this tick")                              \
+  X(goal_status, "wbl::Status of this tick's goal decision (0 = ok or none)")                \
   X(ctrl_mode, "0 = tracking, 1 = safe stop")                                                \
   X(ctrl_faults, "ControllerFaults bits (see summary)")                                      \
   X(hqp_iters, "HQP iterations this tick")                                                   \
   X(hqp_outcome, "hqp::Outcome")                                                             \
   X(shaper_faults, "bit0 watchdog, bit1 speed limited, bit2 accel limited")                  \
   X(clearance, "[m] base-obstacle clearance (true geometry; < 0 = penetration)")             \
-  X(touching, "1 = base touches an obstacle")
+  X(touching, "1 = base touches an obstacle (a Box2D contact this tick)")                     \
+  X(gripper, "1 = the skill commands the gripper closed")                                    \
+  X(time_rate, "[-] d tau / d t this tick")
 
 enum Column : int {
 #define WBL_X(n, d) k_##n,

@@ -1,0 +1,97 @@
+#pragma once
+/// @file goal_policy.hpp
+/// Which T-KMP goal a perceived target means (the rules the skill applies before Algorithm 1 steps 2-5):
+///  - goal ids: the object has goal 0, the place point goal 1; a later target of the same role replaces the
+///    earlier one's via-point (ReactiveReference: one via-point per goal id);
+///  - "changed" (Algorithm 1 step 1): a target within kUnchangedTolerance of the point the reference already
+///    encodes (the demonstrated pick point A / place point B, or the last goal of that role), with no via time
+///    asked for, makes no update;
+///  - intent: an object is picked when the person asks for a pick, or by default when the skill grasps
+///    (SkillConfig::grasp) and holds nothing; otherwise it is reached. A pick asked of a reaching skill is refused;
+///  - via time: the time the observation asks for (on the observation's clock), else the learned phase: the
+///    demonstrated pick time for a pick, the demonstrated place time for the place point, and for a reach the
+///    later of now + kMinReachLead and the time a kAutoReachSpeed approach would take; a via time in the past or
+///    outside the T-KMP span is refused (never clamped silently);
+///  - pick velocity: the demonstrated contact velocity [m/s] in run time, given to the T-KMP as d p / d tau =
+///    v / time_rate (the reference plays at time_rate, so the robot passes at v in run time);
+///  - base pose: the M-KMP pose for the target (Algorithm 1 step 2).
+#include <cstdint>
+
+#include "wbl/hal/messages.hpp"
+#include "wbl/kmp/kmp.hpp"
+#include "wbl/kmp/reactive_reference.hpp"
+#include "wbl/skill/skill_config.hpp"
+#include "wbl/status.hpp"
+#include "wbl/types.hpp"
+
+namespace wbl::skill {
+
+inline constexpr int kObjectGoalId = 0;
+inline constexpr int kPlaceGoalId = 1;
+inline constexpr double kUnchangedTolerance = 0.005;  ///< [m] target moves smaller than this are not changes
+inline constexpr double kMinReachLead = 2.0;          ///< [s] run time: automatic reach via time at least this far
+inline constexpr double kAutoReachSpeed = 0.25;       ///< [m/s] automatic reach via time: distance / this speed
+
+/// What the demonstrations say about the task (model metadata), in reference time.
+struct TaskKnowledge {
+  Vec3 pick_position = Vec3::Zero();     ///< [m] W, demonstrated pick point A
+  Vec3 place_position = Vec3::Zero();    ///< [m] W, demonstrated place point B
+  Vec3 contact_velocity = Vec3::Zero();  ///< [m/s] W, demonstrated EE velocity at the pick
+  double tau_pick = 0.0;                 ///< [s] T-KMP time of the demonstrated pick
+  double tau_place = 0.0;                ///< [s] T-KMP time of the demonstrated place
+  double tau_begin = 0.0, tau_end = 0.0; ///< [s] T-KMP span
+};
+
+/// Why a target was not turned into a goal (GoalEvent::refusal).
+enum class GoalRefusal : std::uint8_t {
+  kNone = 0,
+  kNonFinite,        ///< NaN/Inf in the observation
+  kBadRole,          ///< role or intent not one of the enumerators
+  kPickNotInSkill,   ///< a pick asked of a reaching skill (SkillConfig::grasp off)
+  kViaInPast,        ///< the requested via time is not after the update's anchor
+  kViaOutsideSpan,   ///< the via time maps outside the T-KMP span
+  kMkmpFailed,       ///< the M-KMP could not give a base pose
+  kUpdateFailed,     ///< the T-KMP update failed (status in the event); the previous reference stays
+};
+
+[[nodiscard]] constexpr const char* to_string(GoalRefusal r) noexcept {
+  switch (r) {
+    case GoalRefusal::kNone: return "none";
+    case GoalRefusal::kNonFinite: return "non-finite target";
+    case GoalRefusal::kBadRole: return "unknown role or intent";
+    case GoalRefusal::kPickNotInSkill: return "pick asked of a reaching skill";
+    case GoalRefusal::kViaInPast: return "via time not in the future";
+    case GoalRefusal::kViaOutsideSpan: return "via time outside the learned span";
+    case GoalRefusal::kMkmpFailed: return "no base pose from the M-KMP";
+    case GoalRefusal::kUpdateFailed: return "T-KMP update failed";
+  }
+  return "unknown";
+}
+
+/// The situation a target arrives in.
+struct GoalContext {
+  hal::TimeUs now = 0;             ///< [us] this tick
+  double tau_now = 0.0;            ///< [s] reference time of this tick (observation times map from here)
+  double tau_anchor = 0.0;         ///< [s] reference time at which an update takes over (the next tick's)
+  double time_rate = 1.0;          ///< [-] d tau / d t
+  Vec3 ee_position = Vec3::Zero(); ///< [m] W, measured EE
+  bool holding = false;            ///< the gripper holds the object
+};
+
+/// A planned goal.
+struct PlannedGoal {
+  bool changed = false;        ///< false: the reference already encodes this target, no update needed
+  bool pick = false;           ///< object goal that closes the gripper
+  kmp::Goal goal{};            ///< for ReferencePort::update (base pose given)
+  Vec3 velocity = Vec3::Zero();  ///< [m/s] W, run-time EE velocity requested at the via-point (pick only)
+  bool outside_demos = false;  ///< the M-KMP input lies outside its reference bounding box (prior used)
+};
+
+/// Plans the goal for `obs` (see the file comment). `encoded` is the point the reference already encodes for the
+/// observation's role. kOk (goal planned or unchanged), or kInvalidArgument / kOutOfDomain / the M-KMP's status
+/// with *refusal set; nothing is changed anywhere.
+[[nodiscard]] Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, const SkillConfig& config,
+                               const TaskKnowledge& task, const Vec3& encoded, const kmp::Mkmp& mkmp,
+                               PlannedGoal& out, GoalRefusal* refusal) noexcept;
+
+}  // namespace wbl::skill

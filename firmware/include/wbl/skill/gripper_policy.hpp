@@ -1,0 +1,42 @@
+#pragma once
+/// @file gripper_policy.hpp
+/// When the gripper closes and opens (the paper's Franka gripper "was preconfigured to close/open at defined
+/// positions", §3.3.2): it closes when the measured EE comes within SkillConfig::grasp_tolerance of an active pick
+/// target, and opens at the closest approach of the held object's reference point to the place point once it is
+/// within release_tolerance. A new object target while holding means the person took the object: the gripper
+/// opens. Pure logic on the measured EE position, no I/O.
+#include "wbl/types.hpp"
+
+namespace wbl::skill {
+
+struct GripperTick {
+  bool closed = false;     ///< command this tick: 1 = close
+  bool grasped_now = false;   ///< closed at this tick
+  bool released_now = false;  ///< opened at the place point at this tick
+};
+
+class GripperPolicy {
+ public:
+  void reset(double grasp_tolerance, double release_tolerance) noexcept;
+  /// The object goal changed: `pick` true = grasp at `target`. Opens the gripper if it was holding.
+  void set_object_goal(bool pick, const Vec3& target) noexcept;
+  void set_place_point(const Vec3& place) noexcept { place_ = place; }
+  /// One tick at the measured EE position [m, W].
+  [[nodiscard]] GripperTick tick(const Vec3& ee) noexcept;
+
+  [[nodiscard]] bool holding() const noexcept { return holding_; }
+  [[nodiscard]] bool placed() const noexcept { return placed_; }
+  [[nodiscard]] const Vec3& place_point() const noexcept { return place_; }
+
+ private:
+  double grasp_tol_ = 0.02, release_tol_ = 0.03;
+  bool pick_active_ = false;
+  Vec3 pick_target_ = Vec3::Zero();
+  Vec3 place_ = Vec3::Zero();
+  bool holding_ = false;
+  bool placed_ = false;
+  Vec3 grasp_offset_ = Vec3::Zero();  ///< [m] object reference point - EE at the grasp
+  double prev_place_distance_ = 1e300;
+};
+
+}  // namespace wbl::skill

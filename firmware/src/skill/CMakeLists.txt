@@ -1,0 +1,1 @@
+wbl_firmware_component(skill DEPS core control kinematics kmp model world)

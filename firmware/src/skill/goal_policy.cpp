@@ -1,0 +1,79 @@
+#include "wbl/skill/goal_policy.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wbl::skill {
+
+Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, const SkillConfig& config,
+                 const TaskKnowledge& task, const Vec3& encoded, const kmp::Mkmp& mkmp, PlannedGoal& out,
+                 GoalRefusal* refusal) noexcept {
+  auto refuse = [refusal](Status s, GoalRefusal r) noexcept {
+    if (refusal != nullptr) *refusal = r;
+    return s;
+  };
+  if (refusal != nullptr) *refusal = GoalRefusal::kNone;
+  const Vec3 target(obs.x, obs.y, obs.z);
+  if (!target.allFinite()) return refuse(Status::kInvalidArgument, GoalRefusal::kNonFinite);
+  const auto role = static_cast<hal::TargetRole>(obs.role);
+  const auto intent = static_cast<hal::TargetIntent>(obs.intent);
+  if ((role != hal::TargetRole::kObject && role != hal::TargetRole::kPlace) ||
+      (intent != hal::TargetIntent::kDefault && intent != hal::TargetIntent::kReach &&
+       intent != hal::TargetIntent::kPick)) {
+    return refuse(Status::kInvalidArgument, GoalRefusal::kBadRole);
+  }
+  PlannedGoal g{};
+  if (role == hal::TargetRole::kObject) {
+    if (intent == hal::TargetIntent::kPick && !config.grasp) {
+      return refuse(Status::kInvalidArgument, GoalRefusal::kPickNotInSkill);
+    }
+    g.pick = intent == hal::TargetIntent::kPick || (intent == hal::TargetIntent::kDefault && config.grasp && !ctx.holding);
+  }
+  // Algorithm 1 step 1: has the desired EE position changed from what the reference encodes (or is it asked for
+  // at a given time)?
+  g.changed = (target - encoded).norm() > kUnchangedTolerance || obs.via_time != 0;
+  g.goal.id = role == hal::TargetRole::kObject ? kObjectGoalId : kPlaceGoalId;
+  g.goal.ee_position = target;
+  if (!g.changed) {
+    out = g;
+    return Status::kOk;
+  }
+
+  // Via time in reference time.
+  double tau_via = 0.0;
+  if (obs.via_time != 0) {
+    const double ahead = (static_cast<double>(obs.via_time) - static_cast<double>(ctx.now)) * 1e-6;  // [s] run time
+    tau_via = ctx.tau_now + ctx.time_rate * ahead;
+    if (!(tau_via > ctx.tau_anchor)) return refuse(Status::kOutOfDomain, GoalRefusal::kViaInPast);
+  } else if (role == hal::TargetRole::kPlace) {
+    tau_via = task.tau_place;
+  } else if (g.pick && task.tau_pick > ctx.tau_anchor) {
+    tau_via = task.tau_pick;
+  } else {
+    const double lead = std::max(kMinReachLead, (target - ctx.ee_position).norm() / kAutoReachSpeed);
+    tau_via = ctx.tau_now + ctx.time_rate * lead;
+  }
+  if (!(tau_via > ctx.tau_anchor)) return refuse(Status::kOutOfDomain, GoalRefusal::kViaInPast);
+  if (tau_via < task.tau_begin || tau_via > task.tau_end) {
+    return refuse(Status::kOutOfDomain, GoalRefusal::kViaOutsideSpan);
+  }
+  g.goal.t_via = tau_via;
+  if (g.pick) {
+    g.velocity = task.contact_velocity;
+    g.goal.velocity = kmp::GoalVelocity::kGiven;
+    g.goal.ee_velocity = task.contact_velocity / ctx.time_rate;  // d p / d tau
+  }
+
+  // Algorithm 1 step 2: the base pose for the new EE target.
+  MkmpOutput base;
+  kmp::QueryInfo info;
+  const Status ms = mkmp.predict_mean(target, base, &info);
+  if (ms != Status::kOk) return refuse(ms, GoalRefusal::kMkmpFailed);
+  g.goal.base_given = true;
+  g.goal.base_pose = base;
+  g.outside_demos = info.outside_span;
+  out = g;
+  return Status::kOk;
+}
+
+}  // namespace wbl::skill

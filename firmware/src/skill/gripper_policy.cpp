@@ -1,0 +1,40 @@
+#include "wbl/skill/gripper_policy.hpp"
+
+namespace wbl::skill {
+
+void GripperPolicy::reset(double grasp_tolerance, double release_tolerance) noexcept {
+  *this = GripperPolicy{};
+  grasp_tol_ = grasp_tolerance;
+  release_tol_ = release_tolerance;
+}
+
+void GripperPolicy::set_object_goal(bool pick, const Vec3& target) noexcept {
+  pick_active_ = pick;
+  pick_target_ = target;
+  holding_ = false;  // the object moved: if it was in the hand, the person took it
+  placed_ = false;
+  prev_place_distance_ = 1e300;
+}
+
+GripperTick GripperPolicy::tick(const Vec3& ee) noexcept {
+  GripperTick t{};
+  if (holding_) {
+    const double d = (ee + grasp_offset_ - place_).norm();
+    if (d < release_tol_ && d > prev_place_distance_) {
+      holding_ = false;
+      placed_ = true;
+      pick_active_ = false;
+      t.released_now = true;
+    }
+    prev_place_distance_ = d;
+  } else if (pick_active_ && !placed_ && (ee - pick_target_).norm() < grasp_tol_) {
+    holding_ = true;
+    grasp_offset_ = pick_target_ - ee;
+    prev_place_distance_ = 1e300;
+    t.grasped_now = true;
+  }
+  t.closed = holding_;
+  return t;
+}
+
+}  // namespace wbl::skill

@@ -1,0 +1,258 @@
+#include "wbl/skill/skill.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "wbl/kinematics/whole_body.hpp"
+
+namespace wbl::skill {
+namespace {
+
+[[nodiscard]] bool state_usable(const hal::BaseState& b, const hal::ArmState& a) noexcept {
+  if (b.valid == 0 || a.valid == 0) return false;
+  if (!std::isfinite(b.x) || !std::isfinite(b.y) || !std::isfinite(b.yaw)) return false;
+  for (double q : a.q) {
+    if (!std::isfinite(q)) return false;
+  }
+  return true;
+}
+
+[[nodiscard]] JointVec joint_vector(const hal::BaseState& b, const hal::ArmState& a) noexcept {
+  JointVec q;
+  q << b.x, b.y, b.yaw, Eigen::Map<const ArmVec>(a.q.data());
+  return q;
+}
+
+}  // namespace
+
+Status Skill::init(const SkillConfig& config, const model::ModelImage& model, kmp::Tkmp& tkmp, kmp::Mkmp& mkmp,
+                   InitError* err) noexcept {
+  auto fail = [err, this](InitStage stage, Status s) noexcept {
+    initialized_ = false;
+    started_ = false;
+    if (err != nullptr) {
+      err->stage = stage;
+      err->status = s;
+    }
+    return s;
+  };
+  initialized_ = false;
+  started_ = false;
+  SkillError ce;
+  if (const Status s = validate(config, &ce); s != Status::kOk) {
+    if (err != nullptr) err->config = ce;
+    return fail(InitStage::kConfig, s);
+  }
+  kmp::KmpConfig tcfg{};
+  tcfg.hyper = model.tkmp_hyper;
+  if (config.tkmp_length_scale > 0.0) tcfg.hyper.length_scale = config.tkmp_length_scale;
+  if (const Status s = tkmp.init(tcfg, model.tkmp); s != Status::kOk) return fail(InitStage::kTkmp, s);
+  kmp::KmpConfig mcfg{};
+  mcfg.hyper = model.mkmp_hyper;
+  if (config.mkmp_length_scale > 0.0) mcfg.hyper.length_scale = config.mkmp_length_scale;
+  if (const Status s = mkmp.init(mcfg, model.mkmp, model.mkmp_prior); s != Status::kOk) {
+    return fail(InitStage::kMkmp, s);
+  }
+  if (const Status s = reference_.init(kmp::ReactiveReference::Config{}, tkmp, mkmp); s != Status::kOk) {
+    return fail(InitStage::kReference, s);
+  }
+  control::ControllerConfig cc;
+  cc.mount = config.mount;
+  cc.base_tracking = config.base_tracking;
+  cc.base_tracking_weight = config.base_weight;
+  cc.posture_weight = config.posture_weight;
+  cc.limit_margin = config.limit_margin;
+  if (const Status s = controller_.configure(cc); s != Status::kOk) return fail(InitStage::kController, s);
+
+  config_ = config;
+  tkmp_ = &tkmp;
+  mkmp_ = &mkmp;
+  task_ = TaskKnowledge{};
+  task_.pick_position = model.task.pick_position;
+  task_.place_position = model.task.place_position;
+  task_.contact_velocity = model.task.contact_velocity;
+  task_.tau_pick = model.task.t_pick;  // the T-KMP is indexed by demonstration time
+  task_.tau_place = model.task.t_place;
+  task_.tau_begin = tkmp.input_min().coeff(0);
+  task_.tau_end = tkmp.input_max().coeff(0);
+  port_ = &inline_port_;
+  initialized_ = true;
+  if (err != nullptr) *err = InitError{};
+  return Status::kOk;
+}
+
+Status Skill::start(const SkillInput& in) noexcept {
+  if (!initialized_) return Status::kNotInitialized;
+  if (!state_usable(in.base, in.arm)) return Status::kInvalidArgument;
+  if (const Status s = controller_.reset(in.base, in.arm); s != Status::kOk) return s;
+  kinematics::Pose ee;
+  kinematics::pose(config_.mount, joint_vector(in.base, in.arm), controller_.config().ee_tip, ee);
+  const BaseVec base0(in.base.x, in.base.y, in.base.yaw);
+  if (const Status s = port_->start(task_.tau_begin, ee.position, base0); s != Status::kOk) return s;
+  tau_ = task_.tau_begin;
+  ee_measured_ = ee.position;
+  gripper_.reset(config_.grasp_tolerance, config_.release_tolerance);
+  gripper_.set_object_goal(false, task_.pick_position);
+  gripper_.set_place_point(task_.place_position);
+  encoded_object_ = task_.pick_position;
+  encoded_place_ = task_.place_position;
+  have_object_sequence_ = have_place_sequence_ = false;
+  counters_ = SkillCounters{};
+  started_ = true;
+  return Status::kOk;
+}
+
+void Skill::write_safe(const SkillInput& in, SkillOutput& out) noexcept {
+  out.base = hal::BaseCommand{};
+  out.base.timestamp = in.now;
+  out.base.stop = 1;
+  out.arm = hal::ArmCommand{};
+  out.arm.timestamp = in.now;
+  out.arm.hold = 1;
+  out.arm.gripper = gripper_.holding() ? 1 : 0;  // never drop what is held
+}
+
+void Skill::count(const SkillOutput& out) noexcept {
+  SkillCounters& c = counters_;
+  const control::ControllerFaults& f = out.control.faults;
+  ++c.ticks;
+  c.safe_stop_ticks += out.control.mode == control::Mode::kSafeStop ? 1 : 0;
+  c.limits_conflict_ticks += f.limits_conflict ? 1 : 0;
+  c.iteration_limit_ticks += f.hqp_iteration_limit ? 1 : 0;
+  c.resync_ticks += f.resynchronized ? 1 : 0;
+  c.torque_saturated_ticks += f.torque_saturated ? 1 : 0;
+  c.eigen_assert_ticks += f.eigen_assert ? 1 : 0;
+  c.reference_errors += out.faults.reference_error ? 1 : 0;
+  c.past_span_ticks += out.faults.reference_past_span ? 1 : 0;
+  c.hqp_iteration_sum += static_cast<std::uint64_t>(std::max(0, out.control.hqp_iterations));
+  c.max_hqp_iterations = std::max(c.max_hqp_iterations, out.control.hqp_iterations);
+}
+
+Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
+  out.faults = SkillFaults{};
+  out.goal_event = false;
+  out.grasped_now = out.released_now = false;
+  out.reference_switched = false;
+  if (!started_) {
+    out.faults.not_started = true;
+    out.control = control::ControllerOutput{};
+    write_safe(in, out);
+    out.status = Status::kNotInitialized;
+    return out.status;
+  }
+  // 1. This tick's reference time: skipped periods advance it with run time.
+  tau_ += config_.time_rate * kControlPeriodS * static_cast<double>(in.missed_periods);
+  out.tau = tau_;
+  out.time_rate = config_.time_rate;
+  // 2.-3. Adopt a finished update; xi(tau).
+  out.reference_switched = port_->begin_tick(tau_);
+  ReferenceSample ref;
+  if (port_->sample(tau_, ref) != Status::kOk) {
+    out.faults.reference_error = true;
+    ref.ee_position.setConstant(std::nan(""));  // the controller turns this into its safe command
+  }
+  out.faults.reference_past_span = tau_ > task_.tau_end;
+  ref.ee_velocity *= config_.time_rate;  // d p / d tau -> run time
+  ref.t = tau_;
+  out.reference = ref;
+  // 4. Controller (HQP + eq. 8), then the gripper on the measured EE.
+  control_in_.now = in.now;
+  control_in_.base = in.base;
+  control_in_.arm = in.arm;
+  control_in_.reference = ref;
+  out.status = controller_.step(control_in_, out.control);
+  out.base = out.control.base;
+  out.arm = out.control.arm;
+  if (out.control.mode == control::Mode::kTracking) {
+    ee_measured_ = out.control.ee_position;
+    const GripperTick g = gripper_.tick(ee_measured_);
+    out.grasped_now = g.grasped_now;
+    out.released_now = g.released_now;
+  }
+  out.arm.gripper = gripper_.holding() ? 1 : 0;
+  out.holding = gripper_.holding();
+  count(out);
+  return out.status;
+}
+
+void Skill::take_target(const SkillInput& in, SkillOutput& out) noexcept {
+  const hal::TargetObservation& obs = in.target;
+  if (obs.valid == 0) return;
+  const bool place = obs.role == static_cast<std::uint8_t>(hal::TargetRole::kPlace);
+  std::uint32_t& last = place ? place_sequence_ : object_sequence_;
+  bool& have_last = place ? have_place_sequence_ : have_object_sequence_;
+  if (have_last && obs.sequence == last) return;  // already taken (a source that re-reports its latest value)
+  have_last = true;
+  last = obs.sequence;
+  ++counters_.targets;
+
+  GoalEvent& ev = out.event;
+  ev = GoalEvent{};
+  out.goal_event = true;
+  ev.now = in.now;
+  ev.sequence = obs.sequence;
+  ev.role = place ? hal::TargetRole::kPlace : hal::TargetRole::kObject;
+  ev.target = Vec3(obs.x, obs.y, obs.z);
+  GoalContext ctx;
+  ctx.now = in.now;
+  ctx.tau_now = tau_;
+  ctx.tau_anchor = tau_ + config_.time_rate * kControlPeriodS;
+  ctx.time_rate = config_.time_rate;
+  ctx.ee_position = ee_measured_;
+  ctx.holding = gripper_.holding();
+  ev.tau_anchor = ctx.tau_anchor;
+  PlannedGoal plan;
+  GoalRefusal refusal = GoalRefusal::kNone;
+  const Status ps = plan_goal(obs, ctx, config_, task_, place ? encoded_place_ : encoded_object_, *mkmp_, plan,
+                              &refusal);
+  ev.goal_id = plan.goal.id;
+  ev.pick = plan.pick;
+  if (ps != Status::kOk) {
+    ev.status = ps;
+    ev.refusal = refusal;
+    out.faults.target_refused = true;
+    ++counters_.refused;
+    return;
+  }
+  ev.changed = plan.changed;
+  ev.tau_via = plan.goal.t_via;
+  ev.velocity = plan.velocity;
+  ev.base_pose = plan.goal.base_pose;
+  ev.outside_demos = plan.outside_demos;
+  if (plan.changed) {
+    ReferenceSample before{}, after{};
+    const bool measure = port_->synchronous() && port_->sample(ctx.tau_anchor, before) == Status::kOk;
+    kmp::GoalResult result;
+    const Status us = port_->update(ctx.tau_anchor, plan.goal, &result);
+    ev.status = us;
+    if (us != Status::kOk) {
+      ev.refusal = GoalRefusal::kUpdateFailed;
+      out.faults.update_failed = true;
+      ++counters_.refused;
+      return;
+    }
+    ++counters_.updates;
+    if (measure && port_->sample(ctx.tau_anchor, after) == Status::kOk) {
+      ev.jump_position = (after.ee_position - before.ee_position).norm();
+      ev.jump_velocity = (after.ee_velocity - before.ee_velocity).norm() * config_.time_rate;
+    }
+  }
+  if (place) {
+    encoded_place_ = ev.target;
+    gripper_.set_place_point(ev.target);
+  } else {
+    encoded_object_ = ev.target;
+    gripper_.set_object_goal(plan.pick, ev.target);
+  }
+}
+
+void Skill::update(const SkillInput& in, SkillOutput& out) noexcept {
+  if (!started_) return;
+  // 5. Algorithm 1 for a new target, anchored at the next tick's reference time.
+  if (in.have_target) take_target(in, out);
+  out.holding = gripper_.holding();
+  // 6. The next tick's reference time.
+  tau_ += config_.time_rate * kControlPeriodS;
+}
+
+}  // namespace wbl::skill
