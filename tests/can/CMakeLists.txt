@@ -8,9 +8,9 @@ target_compile_definitions(can_protocol_test PRIVATE WBL_SOURCE_DIR="${PROJECT_S
 
 # Real-kernel vcan tests: label vcan (excluded from the native tier; tools/ci/tiers/20-vcan.sh runs them in UML).
 wbl_add_gtest(can_vcan_test SOURCES vcan_socket_test.cpp LIBS wbl::hal_socketcan LABELS vcan TIMEOUT 120)
-if(TARGET wbl_sim_run AND TARGET wbl_gateway_emu)
+if(TARGET wbl_robot)
   wbl_add_gtest(can_vcan_pick_place_test SOURCES vcan_pick_place_test.cpp
-                LIBS wbl::gateway_emu wbl::sim_run LABELS vcan TIMEOUT 600)
+                LIBS wbl::robot LABELS vcan TIMEOUT 600)
   target_compile_definitions(can_vcan_pick_place_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 

@@ -18,7 +18,7 @@ for t in candump canplayer; do command -v $t >/dev/null || { echo "vcan_cli_test
 rm -rf "$work" && mkdir -p "$work"
 # A 1.5 s cut of the pick-and-place scenario (UML context switches make every simulated ms cost ~10 ms of wall time).
 sed -e 's/^duration *=.*/duration = 1.5/' -e "s#^model *=.*#model = $src/host/data/model/default.wblm#" \
-  -e '/^place_time/d' -e '/^move/d' \
+  -e '/^place /d' -e '/^move/d' \
   "$src/host/data/scenarios/reactive_pick_and_place.scn" >"$work/short.scn"
 candump -L -T 4000 "$iface" >"$work/candump.log" &
 dump=$!

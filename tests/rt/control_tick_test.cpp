@@ -14,6 +14,7 @@
 #include "wbl/rt/control_tick.hpp"
 #include "wbl/rt/fake_clock.hpp"
 #include "wbl/rt/synthetic_task.hpp"
+#include "wbl/skill/skill.hpp"
 
 namespace {
 
@@ -25,16 +26,14 @@ constexpr Nanos kT = 1'000'000;
 kmp::Tkmp g_tkmp;
 kmp::Tkmp g_tkmp_b;  // second instance of the async reference
 kmp::Mkmp g_mkmp;
-kmp::TkmpReference g_tref;
-kmp::MkmpReference g_mref;
+model::ModelImage g_image;
+skill::Skill g_skill;
 
 struct Task : ::testing::Test {
   static void SetUpTestSuite() {
-    synthetic::make_tkmp_reference(g_tref);
-    synthetic::make_mkmp_reference(g_mref);
-    ASSERT_EQ(g_tkmp.init(synthetic::tkmp_config(), g_tref), Status::kOk);
-    ASSERT_EQ(g_tkmp_b.init(synthetic::tkmp_config(), g_tref), Status::kOk);
-    ASSERT_EQ(g_mkmp.init(synthetic::mkmp_config(), g_mref), Status::kOk);
+    synthetic::make_model_image(g_image);
+    ASSERT_EQ(g_skill.init(synthetic::skill_config(), g_image, g_tkmp, g_mkmp), Status::kOk);
+    ASSERT_EQ(g_tkmp_b.init(g_tkmp.config(), g_image.tkmp), Status::kOk);
   }
 };
 
@@ -52,6 +51,7 @@ struct ClosedLoop {
   };
   std::vector<Sample> samples;
   ControlTickStats stats;
+  skill::SkillCounters counters;
   RunStats loop;
   RunExit exit{};
   Nanos start = 0;
@@ -63,23 +63,20 @@ struct ClosedLoop {
 
   void execute(std::int64_t ticks, Nanos move_offset, const Vec3& target, double t_via,
                std::function<Nanos(std::int64_t)> extra_exec = nullptr, std::uint32_t watchdog = 0) {
-    kmp::ReactiveReference reference;
-    ASSERT_EQ(reference.init(kmp::ReactiveReference::Config{}, g_tkmp, g_mkmp), Status::kOk);
-    ASSERT_EQ(reference.start(0.0, synthetic::initial_ee(), BaseVec::Zero()), Status::kOk);
-    InlineReference inline_port(reference);
+    // Re-init binds the skill's own (inline) port again; the KMPs keep their learned model.
+    ASSERT_EQ(g_skill.init(synthetic::skill_config(), g_image, g_tkmp, g_mkmp), Status::kOk);
     static AsyncReactiveReference async_port;  // two references' bookkeeping; the T-KMPs are the statics above
     if (worker_delay_ticks >= 0) {
       ASSERT_EQ(async_port.init(kmp::ReactiveReference::Config{}, g_tkmp, g_tkmp_b, g_mkmp), Status::kOk);
-      ASSERT_EQ(async_port.start(0.0, synthetic::initial_ee(), BaseVec::Zero()), Status::kOk);
+      g_skill.use_reference_port(async_port);
     }
-    ReferencePort& port = worker_delay_ticks >= 0 ? static_cast<ReferencePort&>(async_port) : inline_port;
-    static control::Controller controller;  // large solver workspace: not on the stack
-    ASSERT_EQ(controller.configure(control::ControllerConfig{}), Status::kOk);
     synthetic::Plant plant;
-    ASSERT_EQ(controller.reset(plant.base_state, plant.arm_state), Status::kOk);
+    skill::SkillInput start_in{};
+    start_in.base = plant.base_state;
+    start_in.arm = plant.arm_state;
+    ASSERT_EQ(g_skill.start(start_in), Status::kOk);
     synthetic::ScriptedTarget target_in;
-    synthetic::FixedViaPolicy policy(t_via);
-    ControlTick body(plant.base(), plant.arm(), target_in, port, controller, policy);
+    ControlTick body(plant.base(), plant.arm(), target_in, g_skill);
     ControlTickConfig cc;
     cc.max_ticks = ticks;
     ASSERT_EQ(body.configure(cc), Status::kOk);
@@ -93,27 +90,29 @@ struct ClosedLoop {
       FakeClock* clock;
       Nanos move_at;
       Vec3 target_pos;
+      hal::TimeUs via_us = 0;
       std::function<Nanos(std::int64_t)> extra;
       AsyncReactiveReference* async = nullptr;
       int delay = 0;
       std::int64_t requested_at = -1;
       TickAction tick(const TickInfo& info) noexcept override {
         const TickAction a = inner->tick(info);
-        const TickRecord& r = inner->last();
+        const skill::SkillOutput& r = inner->last_output();
+        const bool update = r.goal_event && r.event.changed && r.event.status == Status::kOk;
         if (async) {  // the worker thread, in simulated time: done `delay` ticks after the request
-          if (r.update_applied) requested_at = info.index;
+          if (update) requested_at = info.index;
           if (requested_at >= 0 && info.index >= requested_at + delay) {
             while (async->worker_poll()) {
             }
           }
         }
-        run->samples.push_back({info.release, r.t_ref, r.reference, r.update_applied, plant->arm_cmd, plant->base_cmd,
-                                r.hqp_iterations});
+        run->samples.push_back({info.release, r.tau, r.reference, update, plant->arm_cmd, plant->base_cmd,
+                                r.control.hqp_iterations});
         if (extra) clock->advance(extra(info.index));
         // Simulated world between ticks: the plant moves; the human moves the object at move_at.
         plant->step(static_cast<double>(info.period) * 1e-9 * (1 + info.missed_before));
         const Nanos next = info.release + info.period;
-        if (move_at >= 0 && info.release < move_at && move_at <= next) target->move(target_pos, 0);
+        if (move_at >= 0 && info.release < move_at && move_at <= next) target->move(target_pos, 0, via_us);
         return a;
       }
       void on_watchdog(const TickTiming& t) noexcept override { inner->on_watchdog(t); }
@@ -125,6 +124,7 @@ struct ClosedLoop {
     wrapper.clock = &clock;
     wrapper.move_at = move_offset < 0 ? -1 : start + kT + move_offset;  // first release is start + T
     wrapper.target_pos = target;
+    wrapper.via_us = static_cast<hal::TimeUs>(t_via * 1e6);  // the synthetic span starts at t = 0 = tau
     wrapper.extra = std::move(extra_exec);
     wrapper.async = worker_delay_ticks >= 0 ? &async_port : nullptr;
     wrapper.delay = worker_delay_ticks;
@@ -137,6 +137,7 @@ struct ClosedLoop {
     if (samples.capacity() < static_cast<std::size_t>(ticks)) samples.reserve(static_cast<std::size_t>(ticks));
     exit = runner.run(clock, clock, wrapper);
     stats = body.stats();
+    counters = g_skill.counters();
     loop = runner.stats();
     if (worker_delay_ticks >= 0) {
       async_stats = async_port.tick_stats();
@@ -162,7 +163,7 @@ TEST_F(Task, NewTargetTakesEffectWithin2msWithoutAReferenceJump) {
   ClosedLoop base, moved;
   base.execute(kTicks, -1, kTarget, kTvia);
   moved.execute(kTicks, kMoveOffset, kTarget, kTvia);
-  ASSERT_EQ(moved.stats.updates_applied, 1);
+  ASSERT_EQ(moved.counters.updates, 1u);
   ASSERT_EQ(moved.samples.size(), static_cast<std::size_t>(kTicks));
   const Nanos change = moved.start + kT + kMoveOffset;
   std::size_t first_new = 0;
@@ -220,21 +221,21 @@ TEST_F(Task, WholeRunWithAnUpdateDoesNotAllocateAndStaysWithinTheIterationBound)
   guard.disarm();
   EXPECT_EQ(guard.heap_calls(), 0u);
   EXPECT_EQ(guard.eigen_violations(), 0u);
-  EXPECT_EQ(run.stats.updates_applied, 1);
-  EXPECT_EQ(run.stats.controller_errors, 0);
-  EXPECT_EQ(run.stats.safe_stop_ticks, 0);
-  EXPECT_LE(run.stats.max_hqp_iterations, control::ControllerConfig{}.hqp.max_iterations);
-  std::printf("max HQP iterations %d (bound %d), iteration-limit ticks %d\n", run.stats.max_hqp_iterations,
-              control::ControllerConfig{}.hqp.max_iterations, run.stats.hqp_iteration_limit_ticks);
+  EXPECT_EQ(run.counters.updates, 1u);
+  EXPECT_EQ(run.stats.skill_errors, 0);
+  EXPECT_EQ(run.counters.safe_stop_ticks, 0u);
+  EXPECT_LE(run.counters.max_hqp_iterations, control::ControllerConfig{}.hqp.max_iterations);
+  std::printf("max HQP iterations %d (bound %d), iteration-limit ticks %llu\n", run.counters.max_hqp_iterations,
+              control::ControllerConfig{}.hqp.max_iterations,
+              static_cast<unsigned long long>(run.counters.iteration_limit_ticks));
 }
 
 TEST_F(Task, RejectedUpdateKeepsTheOldReference) {
   ClosedLoop base, bad;
   base.execute(kTicks, -1, kTarget, kTvia);
-  bad.execute(kTicks, kMoveOffset, kTarget, 1e3);  // t_via far outside the span: kOutOfDomain
-  EXPECT_EQ(bad.stats.updates_applied, 0);
-  EXPECT_EQ(bad.stats.updates_rejected, 1);
-  EXPECT_NE(bad.stats.last_update_status, Status::kOk);
+  bad.execute(kTicks, kMoveOffset, kTarget, 1e3);  // t_via far outside the span: refused, kOutOfDomain
+  EXPECT_EQ(bad.counters.updates, 0u);
+  EXPECT_EQ(bad.counters.refused, 1u);
   for (std::size_t k = 0; k < bad.samples.size(); ++k) {
     ASSERT_EQ(bad.samples[k].ref.ee_position, base.samples[k].ref.ee_position) << k;
   }
@@ -247,7 +248,7 @@ TEST_F(Task, MissedPeriodsAdvanceTheReferenceTimeWithRealTime) {
   EXPECT_EQ(run.loop.missed_periods, 2);
   ASSERT_GT(run.samples.size(), 101u);
   EXPECT_NEAR(run.samples[101].t_ref, 103 * 1e-3, 1e-12);
-  EXPECT_EQ(run.stats.safe_stop_ticks, 0);
+  EXPECT_EQ(run.counters.safe_stop_ticks, 0u);
 }
 
 TEST_F(Task, WatchdogPutsTheRobotInTheSafeState) {
@@ -310,7 +311,7 @@ TEST_F(Task, AsyncInstancesStayBitIdenticalAfterTheReplay) {
     kmp::Goal g;
     g.ee_position = kTarget + Vec3(0.05 * u, -0.03 * u, 0.0);
     g.t_via = kTvia + u;
-    ASSERT_EQ(r.update(t + 1e-3, g), Status::kOk);
+    ASSERT_EQ(r.update(t + 1e-3, g, nullptr), Status::kOk);
     EXPECT_FALSE(r.begin_tick(t)) << "not before the anchor tick";
     while (r.worker_poll()) {
     }
@@ -339,7 +340,7 @@ TEST_F(Task, AsyncRejectedUpdateIsNotPublished) {
   kmp::Goal g;
   g.ee_position = kTarget;
   g.t_via = 1e3;  // outside the span
-  ASSERT_EQ(r.update(1.001, g), Status::kOk);
+  ASSERT_EQ(r.update(1.001, g, nullptr), Status::kOk);
   while (r.worker_poll()) {
   }
   EXPECT_EQ(r.worker_stats().rejected, 1);
@@ -366,7 +367,7 @@ TEST_F(Task, AsyncWithARealWorkerThreadSwitchesWithoutTornSamples) {
     const double t_anchor = t + 1e-3;
     ReferenceSample before;
     ASSERT_EQ(r.sample(t_anchor, before), Status::kOk);
-    ASSERT_EQ(r.update(t_anchor, g), Status::kOk);
+    ASSERT_EQ(r.update(t_anchor, g, nullptr), Status::kOk);
     ReferenceSample s;
     for (long spin = 0; !r.begin_tick(t_anchor); ++spin) {
       ASSERT_EQ(r.sample(t_anchor, s), Status::kOk);  // the old reference, read while the worker writes

@@ -54,7 +54,8 @@ TEST(ShippedScenarios, EveryTickIsAllocationFreeAndWithinTheHqpIterationBound) {
     std::printf("%s: %zu ticks, %llu updates, max HQP iterations %d (bound %d), mean %.2f; heap calls: %llu in "
                 "normal ticks, %llu in update ticks\n",
                 sr.scenario.name.c_str(), runner->tick_count(), static_cast<unsigned long long>(updates),
-                runner->counters().max_hqp_iterations, bound, runner->counters().mean_hqp_iterations,
+                runner->counters().max_hqp_iterations, bound,
+                double(runner->counters().hqp_iteration_sum) / double(std::max<std::uint64_t>(1, runner->counters().ticks)),
                 static_cast<unsigned long long>(heap), static_cast<unsigned long long>(heap_update_ticks));
     EXPECT_EQ(heap, 0u) << sr.scenario.name << ": first allocating tick " << first_bad;
     EXPECT_EQ(heap_update_ticks, 0u) << sr.scenario.name << ": allocation in an update tick (first " << first_bad

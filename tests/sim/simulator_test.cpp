@@ -23,9 +23,9 @@ hal::BaseCommand base_cmd(hal::TimeUs t, double vx, double vy, double wz) {
 /// A scene with just one table whose near face is at x = face.
 SimConfig one_table(double face) {
   SimConfig c = SimConfig::defaults();
-  c.scene = Scene{};
-  c.scene.boxes[0] = Box{face, face + 0.8, -1.0, 1.0, 0.723, true};
-  c.scene.count = 1;
+  c.obstacles = world::ObstacleMap{};
+  c.obstacles.boxes[0] = world::Obstacle{face, face + 0.8, -1.0, 1.0, 0.723, world::ObstacleKind::kTable};
+  c.obstacles.count = 1;
   return c;
 }
 
@@ -151,35 +151,66 @@ TEST(Simulator, EeAtTheReadyPoseIsTheHandTcpInW) {
   EXPECT_NEAR(s.ee_position()[2], 0.486882 + 0.508, 1e-6);
 }
 
-TEST(Simulator, TargetSequenceIncrementsOnlyWhenTheHumanMovesTheObject) {
+TEST(Simulator, PerceptionReportsTheObjectAtTheStartThenEachMoveAndThePlaceRequestOnceEach) {
   Simulator s;
   ASSERT_EQ(s.configure(SimConfig::defaults()), Status::kOk);
   hal::TargetObservation o{};
   ASSERT_EQ(s.target_input().read(o), Status::kOk);
-  EXPECT_EQ(o.sequence, 0u);
+  EXPECT_EQ(o.sequence, 1u) << "the object where it starts";
+  EXPECT_EQ(o.role, static_cast<std::uint8_t>(hal::TargetRole::kObject));
   EXPECT_NEAR(o.x, 3.687, 1e-12);
-  s.move_object(Vec3(1.799, 0.699, 1.017));
+  EXPECT_EQ(s.target_input().read(o), Status::kNotFound) << "read once";
+  s.request_place(Vec3(3.73, 0.97, 0.93), 28'000'000);
+  s.move_object(Vec3(1.799, 0.699, 1.017), hal::TargetIntent::kReach, 12'500'000);
   s.step();
   ASSERT_EQ(s.target_input().read(o), Status::kOk);
-  EXPECT_EQ(o.sequence, 1u);
+  EXPECT_EQ(o.role, static_cast<std::uint8_t>(hal::TargetRole::kPlace));
+  EXPECT_EQ(o.via_time, 28'000'000u);
+  ASSERT_EQ(s.target_input().read(o), Status::kOk);
+  EXPECT_EQ(o.sequence, 2u);
+  EXPECT_EQ(o.intent, static_cast<std::uint8_t>(hal::TargetIntent::kReach));
   EXPECT_NEAR(o.z, 1.017, 1e-12);
+  EXPECT_EQ(s.target_input().read(o), Status::kNotFound);
 }
 
-TEST(Simulator, ObjectIsGraspedWhenTheEeReachesItAndReleasedAtThePlacePoint) {
+TEST(Simulator, TheGripperTakesTheObjectWhenItClosesNearItAndLetsGoWhereItOpens) {
   Simulator s;
   SimConfig c = SimConfig::defaults();
-  c.object_start = Vec3(0.6944, 0.0, 0.995);  // right at the EE
+  c.object_start = Vec3(0.6944 + 0.02, 0.0, 0.995);  // 2 cm from the EE: between the fingers
   ASSERT_EQ(s.configure(c), Status::kOk);
-  s.set_grasp_plan(true, Vec3(0.6944 + 0.10, 0.0, 0.995));
-  // Drive the base forward 10 cm at 0.05 m/s and further: the object follows and is let go at the place point.
+  hal::ArmCommand a{};
+  for (int j = 0; j < kArmDof; ++j) a.q[j] = s.arm_q()[j];
+  a.gripper = 1;
+  // Close, drive the base forward 10 cm at 0.05 m/s (the object follows), open.
   for (int k = 0; k < 4000; ++k) {
-    (void)s.base_io().write(base_cmd(s.clock().now_us(), 0.05, 0.0, 0.0));
+    a.timestamp = s.clock().now_us();
+    a.gripper = k < 2000 ? 1 : 0;
+    (void)s.arm_io().write(a);
+    (void)s.base_io().write(base_cmd(s.clock().now_us(), k < 2000 ? 0.05 : 0.0, 0.0, 0.0));
     s.step();
+    if (k == 10) EXPECT_TRUE(s.object().grasped);
   }
   EXPECT_GE(s.object().grasp_time, 0.0);
   EXPECT_TRUE(s.object().placed);
   EXPECT_FALSE(s.object().grasped);
-  EXPECT_NEAR(s.object().position[0], 0.6944 + 0.10, 2e-3);
+  EXPECT_NEAR(s.object().position[0], 0.6944 + 0.02 + 0.10, 3e-3);
+}
+
+TEST(Simulator, AClosingGripperFarFromTheObjectTakesNothing) {
+  Simulator s;
+  SimConfig c = SimConfig::defaults();
+  c.object_start = Vec3(0.6944 + 0.05, 0.0, 0.995);  // 5 cm: outside the capture tolerance
+  ASSERT_EQ(s.configure(c), Status::kOk);
+  hal::ArmCommand a{};
+  for (int j = 0; j < kArmDof; ++j) a.q[j] = s.arm_q()[j];
+  a.gripper = 1;
+  for (int k = 0; k < 100; ++k) {
+    a.timestamp = s.clock().now_us();
+    (void)s.arm_io().write(a);
+    s.step();
+  }
+  EXPECT_FALSE(s.object().grasped);
+  EXPECT_LT(s.object().grasp_time, 0.0);
 }
 
 TEST(Simulator, TwoRunsWithTheSameCommandsAreBitIdentical) {

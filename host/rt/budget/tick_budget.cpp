@@ -203,17 +203,10 @@ int cmd_measure(const Args& a) {
 }
 
 std::vector<CallPair> pairs_for(const std::string& which) {
-  if (which == "synthetic") {  // the production tick: every reference-port call and the controller step
-    // (GCC may devirtualize the port call, so the KMP's own entry points are listed too.)
-    return {{"wbl::rt::ControlTick::tick(", "wbl::rt::InlineReference::"},
-            {"wbl::rt::ControlTick::tick(", "wbl::kmp::ReactiveReference::"},
-            {"wbl::rt::ControlTick::tick(", "wbl::rt::AsyncReactiveReference::"},
-            {"wbl::rt::ControlTick::tick(", "wbl::control::Controller::step("}};
-  }
-  return {{"wbl::sim::run::Runner::tick(", "wbl::kmp::ReactiveReference::sample("},
-          {"wbl::sim::run::Runner::tick(", "wbl::control::Controller::step("},
-          {"wbl::sim::run::Runner::tick(", "wbl::kmp::ReactiveReference::set_goal("},
-          {"wbl::sim::run::Runner::apply_goal(", "wbl::kmp::ReactiveReference::set_goal("}};
+  // The tick is the skill's step, in both worlds: control (reference sample, controller, gripper) and update (goal
+  // policy, M-KMP, T-KMP via-point update). Called by the robot's ControlTick or by the simulator's runner.
+  const char* caller = which == "synthetic" ? "wbl::rt::ControlTick::tick(" : "wbl::sim::run::Runner::tick(";
+  return {{caller, "wbl::skill::Skill::control("}, {caller, "wbl::skill::Skill::update("}};
 }
 
 std::string field(const std::string& desc, const std::string& key) {
@@ -249,7 +242,7 @@ int cmd_report(const Args& a) {
     r.hqp = std::atoi(field(p.description, "hqp").c_str());
     r.sample = p.inclusive_matching("::sample(") + p.inclusive_matching("::begin_tick(");
     r.step = p.inclusive_matching("Controller::step(");
-    r.update_cost = p.inclusive_matching("::set_goal(") + p.inclusive_matching("Reference::update(");
+    r.update_cost = p.inclusive_matching("Skill::update(");
     r.total = p.inclusive();
     r.window = p.totals;
     rows.push_back(r);
@@ -285,7 +278,7 @@ int cmd_report(const Args& a) {
   } else if (worst_update) {
     const bool ok = worst_update->total <= a.update_budget;
     pass = pass && ok;
-    std::printf("worst update tick: %llu instructions (tick %zu; set_goal %llu) <= %llu: %s\n",
+    std::printf("worst update tick: %llu instructions (tick %zu; Skill::update %llu) <= %llu: %s\n",
                 static_cast<unsigned long long>(worst_update->total), worst_update->tick,
                 static_cast<unsigned long long>(worst_update->update_cost),
                 static_cast<unsigned long long>(a.update_budget), ok ? "PASS" : "FAIL");
