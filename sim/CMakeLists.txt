@@ -1,9 +1,10 @@
-# wbl::sim — the host simulator (Box2D 2.4.1 base, kinematic arm, object, HAL implementations). A clean library
-# with a per-tick API: the scenario runner, the CAN gateway emulator and the benchmarks all drive it.
-add_library(wbl_sim STATIC src/base_shaper.cpp src/scene.cpp src/simulator.cpp src/scenario.cpp)
+# wbl::sim — the host simulator (Box2D 2.4.1 base, kinematic or torque-driven arm, object, HAL implementations). A
+# clean library with a per-tick API: the scenario runner, the CAN gateway emulator and the benchmarks all drive it.
+add_library(wbl_sim STATIC src/base_shaper.cpp src/scene.cpp src/simulator.cpp src/scenario.cpp
+                           src/rigid_body_chain.cpp src/panda_inertial.cpp src/joint_friction.cpp src/arm_dynamics.cpp)
 add_library(wbl::sim ALIAS wbl_sim)
 target_include_directories(wbl_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(wbl_sim PUBLIC wbl::hal wbl::fw_kinematics wbl::eigen box2d PRIVATE wbl::build_options)
+target_link_libraries(wbl_sim PUBLIC wbl::hal wbl::fw_kinematics wbl::fw_dynamics wbl::eigen box2d PRIVATE wbl::build_options)
 
 # wbl::sim_run — scenario files, the Algorithm-1 closed loop (firmware KMP + controller on the simulator), the
 # per-tick log, summary and plots. Built only once the firmware components it wires together exist.

@@ -92,6 +92,8 @@ Status SimConfig::validate() const noexcept {
     }
   }
   if (!(grasp_tolerance > 0.0 && release_tolerance > 0.0)) return Status::kInvalidConfig;
+  if (arm_model != ArmModel::kKinematic && arm_model != ArmModel::kDynamic) return Status::kInvalidConfig;
+  if (!ok(arm_dynamics.validate())) return Status::kInvalidConfig;
   return Status::kOk;
 }
 
@@ -107,6 +109,7 @@ Simulator::~Simulator() = default;
 
 Status Simulator::configure(const SimConfig& cfg) {
   if (!ok(cfg.validate())) return Status::kInvalidConfig;
+  if (!ok(arm_dyn_.configure(cfg.arm_dynamics))) return Status::kInvalidConfig;
   cfg_ = cfg;
   configured_ = true;
   return reset();
@@ -187,12 +190,14 @@ Status Simulator::reset() {
   clock_.reset();
   base_pose_ = cfg_.base_start;
   base_rates_.setZero();
+  prev_base_rates_.setZero();
   arm_cmd_ = hal::ArmCommand{};
   have_arm_cmd_ = false;
   arm_cmd_us_ = 0;
   arm_hold_ = true;
   q_ = cfg_.arm_start;
   dq_.setZero();
+  if (!ok(arm_dyn_.reset(q_, dq_))) return Status::kInvalidConfig;
   ee_init_ = false;
   obj_ = ObjectState{};
   obj_.position = cfg_.object_start;
@@ -249,6 +254,7 @@ void Simulator::step() noexcept {
   ph.base->ApplyAngularImpulse(float(ja), true);
 
   ph.listener.step_max_impulse = 0.0;
+  prev_base_rates_ = base_rates_;
   ph.world.Step(float(dt), cfg_.velocity_iterations, cfg_.position_iterations);
 
   const b2Vec2 p = ph.base->GetPosition();
@@ -259,7 +265,12 @@ void Simulator::step() noexcept {
   update_contacts();
 
   // 3) Arm, EE, object.
-  step_arm(dt);
+  if (cfg_.arm_model == ArmModel::kDynamic) {
+    step_arm_dynamic(dt);
+  } else {
+    step_arm(dt);
+    count_torque(Eigen::Map<const ArmVec>(arm_cmd_.tau.data()));
+  }
   update_ee(dt);
   update_object();
   clock_.advance(cfg_.step_us);
@@ -363,6 +374,43 @@ void Simulator::step_arm(double dt) noexcept {
   arm_limits_.accel_clamps += acc_clamp ? 1u : 0u;
 }
 
+BaseMotion Simulator::arm_base_motion(double dt) const noexcept {
+  // Over the physics step the base's acceleration is taken constant and its rates as the mean of both ends.
+  return sim::arm_base_motion(cfg_.mount, base_pose_, 0.5 * (prev_base_rates_ + base_rates_),
+                              (base_rates_ - prev_base_rates_) / dt);
+}
+
+void Simulator::count_torque(const ArmVec& tau) noexcept {
+  ++arm_limits_.ticks;
+  arm_limits_.max_abs_tau = arm_limits_.max_abs_tau.cwiseMax(tau.cwiseAbs());
+  arm_limits_.sum_sq_tau += tau.cwiseAbs2();
+}
+
+void Simulator::step_arm_dynamic(double dt) noexcept {
+  const hal::TimeUs now = clock_.now_us();
+  arm_hold_ = !have_arm_cmd_ || arm_cmd_.hold != 0 || (now - arm_cmd_us_) > cfg_.arm_watchdog_us;
+  arm_dyn_.set_payload_attached(obj_.grasped);
+  const ArmVec dq_before = dq_;
+  arm_dyn_.step(Eigen::Map<const ArmVec>(arm_cmd_.tau.data()), arm_hold_, arm_base_motion(dt), dt);
+  q_ = arm_dyn_.q();
+  dq_ = arm_dyn_.dq();
+  const ArmDynamicsEvents& ev = arm_dyn_.events();
+  count_torque(arm_dyn_.applied_tau());
+  arm_limits_.torque_saturated_ticks += ev.torque_saturated ? 1u : 0u;
+  arm_limits_.position_clamps += ev.position_stop ? 1u : 0u;
+  bool over_velocity = false, over_accel = false;
+  for (int j = 0; j < kArmDof; ++j) {
+    const double mid = 0.5 * (panda::kQMax[j] + panda::kQMin[j]);
+    const double half = 0.5 * (panda::kQMax[j] - panda::kQMin[j]);
+    arm_limits_.max_position_ratio = std::max(arm_limits_.max_position_ratio, std::abs(q_[j] - mid) / half);
+    arm_limits_.max_velocity_ratio = std::max(arm_limits_.max_velocity_ratio, std::abs(dq_[j]) / panda::kDqMax[j]);
+    over_velocity = over_velocity || std::abs(dq_[j]) > panda::kDqMax[j] * (1.0 + 1e-6);
+    over_accel = over_accel || std::abs(dq_[j] - dq_before[j]) > panda::kDdqMax[j] * dt * (1.0 + 1e-6);
+  }
+  arm_limits_.velocity_clamps += over_velocity ? 1u : 0u;
+  arm_limits_.accel_clamps += over_accel ? 1u : 0u;
+}
+
 void Simulator::update_ee(double /*dt*/) noexcept {
   JointVec q;
   q.head<kBaseDof>() = base_pose_;
@@ -439,7 +487,11 @@ Status SimArmIo::read(hal::ArmState& out) noexcept {
   for (int j = 0; j < kArmDof; ++j) {
     out.q[j] = sim_.q_[j];
     out.dq[j] = sim_.dq_[j];
-    out.tau[j] = sim_.have_arm_cmd_ ? sim_.arm_cmd_.tau[j] : 0.0;  // kinematic arm: the commanded torque is "measured"
+    if (sim_.cfg_.arm_model == ArmModel::kDynamic) {
+      out.tau[j] = sim_.arm_dyn_.applied_tau()[j];  // the joint torque sensors: the applied (clamped) torque
+    } else {
+      out.tau[j] = sim_.have_arm_cmd_ ? sim_.arm_cmd_.tau[j] : 0.0;  // kinematic arm: the commanded torque is "measured"
+    }
   }
   out.valid = 1;
   return Status::kOk;

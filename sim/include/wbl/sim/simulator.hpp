@@ -2,9 +2,14 @@
 /// @file simulator.hpp
 /// The host simulator of the mobile manipulator: a Box2D 2.4.1 top-down world (zero gravity) in which the base is a
 /// dynamic body driven by a force-limited velocity controller behind the real base's command shaping, tables and
-/// walls are static bodies with contact reporting, and the arm is kinematic (integrates the commanded joint motion
-/// within the Panda limits, optional first-order lag). The EE (firmware kinematics) and the target object are
-/// tracked in 3-D. Fixed step (1 ms), the simulator owns time (SimClock); same inputs -> bit-identical outputs.
+/// walls are static bodies with contact reporting, and the arm is one of two plants (SimConfig::arm_model):
+///  - kinematic (the default): an ideal joint servo that reaches the commanded q* each step within the Panda's
+///    velocity and acceleration limits (optional first-order lag); the commanded torques are not used;
+///  - dynamic: the torque-driven rigid-body Panda of wbl/sim/arm_dynamics.hpp, driven by the commanded torques
+///    (ArmCommand::tau; hold -> the robot's own hold), with friction, torque limits, the mobile base's motion and a
+///    payload while the object is grasped (its mass is unknown to the controller).
+/// The EE (firmware kinematics) and the target object are tracked in 3-D. Fixed step (1 ms), the simulator owns time
+/// (SimClock); same inputs -> bit-identical outputs.
 ///
 /// Per-tick use (what the scenario runner, the CAN gateway emulator and the benchmarks do):
 ///   sim.base_io().write(cmd_b); sim.arm_io().write(cmd_a);   // any time during the tick
@@ -15,6 +20,7 @@
 
 #include "wbl/hal/interfaces.hpp"
 #include "wbl/kinematics/whole_body.hpp"
+#include "wbl/sim/arm_dynamics.hpp"
 #include "wbl/sim/base_shaper.hpp"
 #include "wbl/sim/scene.hpp"
 #include "wbl/sim/sim_clock.hpp"
@@ -22,6 +28,12 @@
 #include "wbl/types.hpp"
 
 namespace wbl::sim {
+
+/// Which arm plant the simulator runs.
+enum class ArmModel : std::uint8_t {
+  kKinematic = 0,  ///< ideal position servo (reaches q* within the limits)
+  kDynamic = 1,    ///< torque-driven rigid-body chain (wbl/sim/arm_dynamics.hpp)
+};
 
 struct SimConfig {
   hal::TimeUs step_us = 1000;              ///< [us] fixed physics/control step
@@ -40,6 +52,10 @@ struct SimConfig {
   ArmVec arm_start = ArmVec::Zero();       ///< [rad] initial joints (default: set to panda::kQReady by defaults())
   double arm_lag_s = 0.0;                  ///< [s] first-order lag of the joint servo (0 = reaches q* each step, within limits)
   hal::TimeUs arm_watchdog_us = 100000;    ///< [us] no arm command for this long -> hold
+  ArmModel arm_model = ArmModel::kKinematic;
+  /// The dynamic arm (arm_model = kDynamic). Its payload (default 0.5 kg at the hand TCP) is carried while the
+  /// object is grasped.
+  ArmDynamicsConfig arm_dynamics{};
   // Object
   Vec3 object_start{3.687, 0.423, 0.93};   ///< [m] object reference point in W (pick A, grasp height)
   double grasp_tolerance = 0.02;           ///< [m] EE-object distance at which the gripper closes
@@ -71,13 +87,20 @@ struct ObjectState {
   double release_time = -1.0;         ///< [s]
 };
 
-/// Arm limit bookkeeping (of the plant: what the kinematic arm actually did).
+/// Arm limit bookkeeping (of the plant: what the arm actually did). The kinematic arm clamps velocity and
+/// acceleration; the dynamic arm does not (its limits are the torque limits and the hard position stops), so there
+/// velocity_clamps / accel_clamps count the ticks on which some joint was beyond the Panda's limit.
 struct ArmLimitStats {
   std::uint32_t position_clamps = 0;  ///< ticks on which a joint was held at its position limit
   std::uint32_t velocity_clamps = 0;
   std::uint32_t accel_clamps = 0;
   double max_position_ratio = 0.0;    ///< max over joints/time of the used fraction of the half range from centre (1 = at limit)
   double max_velocity_ratio = 0.0;    ///< max |dq| / dq_max
+  // Torque use: what the dynamic arm applied (after its clamp); the kinematic arm: the commanded torque.
+  std::uint32_t ticks = 0;                    ///< steps counted
+  std::uint32_t torque_saturated_ticks = 0;   ///< dynamic arm: ticks on which the plant clamped a torque
+  ArmVec max_abs_tau = ArmVec::Zero();        ///< [Nm] per joint
+  ArmVec sum_sq_tau = ArmVec::Zero();         ///< [Nm^2] per joint, sum over ticks (RMS = sqrt(sum / ticks))
 };
 
 class Simulator;
@@ -158,6 +181,8 @@ class Simulator {
   /// [m] min over tables of (EE height - table top) while the EE is above the table's footprint (1e9 = never).
   [[nodiscard]] double min_ee_table_height() const noexcept { return min_ee_table_height_; }
   [[nodiscard]] bool arm_holding() const noexcept { return arm_hold_; }
+  /// The dynamic arm plant (state meaningful when config().arm_model == kDynamic).
+  [[nodiscard]] const ArmDynamics& arm_dynamics() const noexcept { return arm_dyn_; }
 
  private:
   friend class SimBaseIo;
@@ -168,6 +193,9 @@ class Simulator {
   void update_contacts() noexcept;
   static void prime_contact_pool(Physics& ph) noexcept;
   void step_arm(double dt) noexcept;
+  void step_arm_dynamic(double dt) noexcept;
+  [[nodiscard]] BaseMotion arm_base_motion(double dt) const noexcept;
+  void count_torque(const ArmVec& tau) noexcept;
   void update_ee(double dt) noexcept;
   void update_object() noexcept;
 
@@ -182,6 +210,8 @@ class Simulator {
 
   BaseVec base_pose_ = BaseVec::Zero();
   BaseVec base_rates_ = BaseVec::Zero();
+  BaseVec prev_base_rates_ = BaseVec::Zero();  ///< before the last physics step (the dynamic arm's base motion)
+  ArmDynamics arm_dyn_{};
   hal::ArmCommand arm_cmd_{};
   bool have_arm_cmd_ = false;
   hal::TimeUs arm_cmd_us_ = 0;
