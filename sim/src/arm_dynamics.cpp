@@ -62,6 +62,7 @@ Status ArmDynamics::configure(const ArmDynamicsConfig& cfg) noexcept {
   const RigidBodyInertia hand = franka_hand(cfg.hand);
   without_payload_ = panda_chain(flange_load(hand, nullptr));
   with_payload_ = panda_chain(flange_load(hand, &cfg.payload));
+  friction_at_rest_ = friction_at_rest(cfg.friction);
   q_min_ = Eigen::Map<const ArmVec>(panda::kQMin.data());
   q_max_ = Eigen::Map<const ArmVec>(panda::kQMax.data());
   configured_ = true;
@@ -107,7 +108,7 @@ void ArmDynamics::step(const ArmVec& tau, bool hold, const BaseMotion& base, dou
     const ArmVec clamped = motor.cwiseMax(-cfg_.tau_max).cwiseMin(cfg_.tau_max);
     events_.torque_saturated = events_.torque_saturated || (clamped.array() != motor.array()).any();
     tau_applied_ = clamped;
-    friction_torque(cfg_.friction, dq_, tau_friction_);
+    friction_torque(cfg_.friction, friction_at_rest_, dq_, tau_friction_);
     forward_dynamics(m, q_, dq_, clamped - tau_friction_, bm, g, ws_, ddq_);
     dq_ += h * ddq_;
     q_ += h * dq_;

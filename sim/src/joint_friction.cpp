@@ -17,11 +17,20 @@ bool JointFriction::valid() const noexcept {
          (phi2.array() >= 0).all() && (viscous.array() >= 0).all();
 }
 
-void friction_torque(const JointFriction& f, const ArmVec& dq, ArmVec& tau_f) noexcept {
+ArmVec friction_at_rest(const JointFriction& f) noexcept {
+  ArmVec r;
+  for (int j = 0; j < kArmDof; ++j) r[j] = f.phi1[j] / (1.0 + std::exp(-f.phi2[j] * f.phi3[j]));
+  return r;
+}
+
+void friction_torque(const JointFriction& f, const ArmVec& at_rest, const ArmVec& dq, ArmVec& tau_f) noexcept {
   for (int j = 0; j < kArmDof; ++j) {
-    const double at_rest = f.phi1[j] / (1.0 + std::exp(-f.phi2[j] * f.phi3[j]));
-    tau_f[j] = f.phi1[j] / (1.0 + std::exp(-f.phi2[j] * (dq[j] + f.phi3[j]))) - at_rest + f.viscous[j] * dq[j];
+    tau_f[j] = f.phi1[j] / (1.0 + std::exp(-f.phi2[j] * (dq[j] + f.phi3[j]))) - at_rest[j] + f.viscous[j] * dq[j];
   }
+}
+
+void friction_torque(const JointFriction& f, const ArmVec& dq, ArmVec& tau_f) noexcept {
+  friction_torque(f, friction_at_rest(f), dq, tau_f);
 }
 
 }  // namespace wbl::sim

@@ -31,7 +31,9 @@ struct ArmDynamicsConfig {
   ArmVec hold_kp = default_hold_kp();   ///< [Nm/rad] >= 0
   ArmVec hold_kd = default_hold_kd();   ///< [Nm s/rad] >= 0
   double gravity = 9.81;                ///< [m/s^2] along -z of the arm base frame R (the base is planar), >= 0
-  int substeps = 4;                     ///< integration sub-steps per step(), [1, 64]
+  /// Integration sub-steps per step(), [1, 64]. 2 (0.5 ms at the 1 ms simulator step) keeps the hold law (joint 7:
+  /// hold_kd h / I_7 = 15 * 0.5e-3 / 0.0065 = 1.15 < 2) and the friction slope stable under explicit evaluation.
+  int substeps = 2;
   /// Hard stops at the Panda joint limits: a plastic impact removes the velocity into the stop (a real Panda would
   /// stop with a reflex before; the stop keeps the simulation physical if a controller drives a joint there).
   bool position_limits = true;
@@ -97,6 +99,7 @@ class ArmDynamics {
   bool holding_ = false;
   ArmVec tau_applied_ = ArmVec::Zero();
   ArmVec tau_friction_ = ArmVec::Zero();
+  ArmVec friction_at_rest_ = ArmVec::Zero();
   ArmVec q_min_ = ArmVec::Zero();
   ArmVec q_max_ = ArmVec::Zero();
   ArmDynamicsEvents events_{};

@@ -29,7 +29,13 @@ struct JointFriction {
   [[nodiscard]] bool valid() const noexcept;
 };
 
-/// tau_f(dq) [Nm] as above.
+/// The constant term phi1 / (1 + exp(-phi2 phi3)) per joint [Nm] (precomputed by callers that evaluate often).
+[[nodiscard]] ArmVec friction_at_rest(const JointFriction& friction) noexcept;
+
+/// tau_f(dq) [Nm] as above, with the constant term from friction_at_rest().
+void friction_torque(const JointFriction& friction, const ArmVec& at_rest, const ArmVec& dq, ArmVec& tau_f) noexcept;
+
+/// Same, computing the constant term.
 void friction_torque(const JointFriction& friction, const ArmVec& dq, ArmVec& tau_f) noexcept;
 
 }  // namespace wbl::sim
