@@ -22,12 +22,14 @@ namespace {
 
 void run_usage(std::FILE* f) {
   std::fprintf(f,
-               "usage: wbl run <scenario> [--model FILE] [--out DIR] [--quiet] [--hal sim|socketcan --iface IF "
+               "usage: wbl run <scenario> [--model FILE] [--out DIR] [--quiet] [--arm kinematic|dynamic] [--hal sim|socketcan --iface IF "
                "[--lockstep] [--async-update]]\n\n"
                "  <scenario>     a scenario file, or the name of a shipped one (wbl scenarios)\n"
                "  --model FILE   learned model file (default: the scenario's `model`, else %s)\n"
                "  --out DIR      output folder (default: out/<scenario name>)\n"
                "  --quiet        no progress line, no summary on stdout\n"
+               "  --arm MODEL    simulated arm: kinematic (ideal servo) or dynamic (torque-driven rigid body);\n"
+               "                 default: the scenario's `arm`, else kinematic\n"
                "  --hal socketcan --iface IF   drive the gateway (or `wbl gateway --iface IF`) over CAN instead of\n"
                "                 the in-process simulator (which then runs as the local twin)\n"
                "  --lockstep     with socketcan: simulated time, tick by tick with `wbl gateway --lockstep`\n"
@@ -117,7 +119,7 @@ int run_on_robot(const sim::Scenario& sc, const sim::run::ModelData& model, cons
 }
 
 int cmd_run(int argc, char** argv) {
-  std::string scenario_arg, model_arg, out_arg, hal_arg = "sim", iface_arg;
+  std::string scenario_arg, model_arg, out_arg, hal_arg = "sim", iface_arg, arm_arg;
   bool quiet = false, lockstep = false, async_update = false;
   for (int i = 1; i < argc; ++i) {
     const char* a = argv[i];
@@ -128,6 +130,8 @@ int cmd_run(int argc, char** argv) {
       quiet = true;
     } else if ((std::strcmp(a, "--model") == 0 || std::strcmp(a, "--out") == 0) && i + 1 < argc) {
       (a[2] == 'm' ? model_arg : out_arg) = argv[++i];
+    } else if (std::strcmp(a, "--arm") == 0 && i + 1 < argc) {
+      arm_arg = argv[++i];
     } else if (std::strcmp(a, "--hal") == 0 && i + 1 < argc) {
       hal_arg = argv[++i];
     } else if (std::strcmp(a, "--iface") == 0 && i + 1 < argc) {
@@ -148,7 +152,8 @@ int cmd_run(int argc, char** argv) {
     }
   }
   if (scenario_arg.empty() || (hal_arg != "sim" && hal_arg != "socketcan") ||
-      (hal_arg == "socketcan" && iface_arg.empty())) {
+      (hal_arg == "socketcan" && iface_arg.empty()) ||
+      (!arm_arg.empty() && arm_arg != "kinematic" && arm_arg != "dynamic")) {
     run_usage(stderr);
     return 2;
   }
@@ -157,7 +162,8 @@ int cmd_run(int argc, char** argv) {
     std::fprintf(stderr, "wbl run: %s\n", sr.error.c_str());
     return 2;
   }
-  const sim::Scenario& sc = sr.scenario;
+  sim::Scenario sc = sr.scenario;
+  if (!arm_arg.empty()) sc.dynamic_arm = arm_arg == "dynamic";
   const std::string model_path =
       !model_arg.empty() ? model_arg : (!sc.model.empty() ? sc.model : sim::run::default_model_path());
   auto model = std::make_unique<sim::run::ModelData>();
@@ -168,8 +174,9 @@ int cmd_run(int argc, char** argv) {
   }
   const std::string out_dir = !out_arg.empty() ? out_arg : (std::filesystem::path("out") / sc.name).string();
   if (!quiet) {
-    std::printf("wbl run: %s (%s)\n  model %s\n  %.1f s simulated at 1 kHz, %zu object moves, output %s/\n",
-                sc.name.c_str(), sc.file.c_str(), model_path.c_str(), sc.duration, sc.moves.size(), out_dir.c_str());
+    std::printf("wbl run: %s (%s)\n  model %s\n  %.1f s simulated at 1 kHz, %s arm, %zu object moves, output %s/\n",
+                sc.name.c_str(), sc.file.c_str(), model_path.c_str(), sc.duration,
+                sc.dynamic_arm ? "dynamic" : "kinematic", sc.moves.size(), out_dir.c_str());
     std::fflush(stdout);
   }
   if (hal_arg == "socketcan") return run_on_robot(sc, *model, iface_arg, lockstep, async_update, out_dir, quiet);

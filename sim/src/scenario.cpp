@@ -134,6 +134,7 @@ bool skill_key(const std::string& key) {
     bool& found;
     void operator()(const skill::FieldSpec& f, const bool&) { found = found || key == f.key; }
     void operator()(const skill::FieldSpec& f, const double&) { found = found || key == f.key; }
+    void operator()(const skill::FieldSpec& f, const ArmVec&) { found = found || key == f.key; }
     void obstacles(const world::ObstacleMap&) {}
   } finder{key, found};
   const skill::SkillConfig c{};
@@ -241,6 +242,12 @@ ScenarioResult parse_scenario(const std::string& text, const std::string& file) 
     } else if (key == "arm_lag") {
       good = (w.size() == 1 && to_double(w[0], s.arm_lag)) || c.fail(key, "'" + val + "' is not a number");
       good = good && in_range(c, key, s.arm_lag, 0.0, 1.0, "s");
+    } else if (key == "arm") {
+      good = val == "kinematic" || val == "dynamic" || c.fail(key, "expected kinematic|dynamic, got '" + val + "'");
+      s.dynamic_arm = val == "dynamic";
+    } else if (key == "payload") {
+      good = (w.size() == 1 && to_double(w[0], s.payload)) || c.fail(key, "'" + val + "' is not a number");
+      good = good && in_range(c, key, s.payload, 0.0, 3.0, "kg");
     } else if (key == "place") {
       good = parse_numbers(c, key, w, 0, 3, v3);
       if (good && w.size() > 3) {
@@ -265,7 +272,8 @@ ScenarioResult parse_scenario(const std::string& text, const std::string& file) 
       s.overrides.push_back(SkillOverride{key, val, c.line});
     } else {
       good = c.fail(key, "unknown field (scenario keys: name, description, duration, model, skill, object_start, "
-                         "base_start, arm_lag, table, wall, place, move; or a skill key: `wbl skill --keys`)");
+                         "base_start, arm_lag, arm, payload, table, wall, place, move; or a skill key: `wbl skill "
+                         "keys`)");
     }
     if (!good) break;
   }
@@ -361,6 +369,28 @@ bool apply_overrides(const Scenario& s, skill::SkillConfig& config, std::string*
           v = x;
         }
       }
+      void operator()(const skill::FieldSpec& f, ArmVec& v) {
+        if (o.key != f.key) return;
+        matched = true;
+        const auto w = split_ws(o.value);
+        if (w.size() != 1 && w.size() != std::size_t(kArmDof)) {
+          problem = "expected 1 or " + std::to_string(kArmDof) + " numbers, got " + std::to_string(w.size());
+          return;
+        }
+        ArmVec x;
+        for (int j = 0; j < kArmDof; ++j) {
+          const std::string& word = w[w.size() == 1 ? 0 : std::size_t(j)];
+          if (!to_double(word, x[j])) {
+            problem = "'" + word + "' is not a finite number";
+            return;
+          }
+          if (x[j] < f.min || x[j] > f.max) {
+            problem = num(x[j]) + " " + f.unit + " is outside [" + num(f.min) + ", " + num(f.max) + "] " + f.unit;
+            return;
+          }
+        }
+        v = x;
+      }
       void obstacles(world::ObstacleMap&) {}
     } setter{o, problem, matched};
     skill::visit_skill_fields(c, setter);
@@ -435,6 +465,11 @@ std::vector<std::string> describe_differences(const skill::SkillConfig& config, 
     std::vector<std::pair<std::string, std::string>>& v;
     void operator()(const skill::FieldSpec& f, const bool& x) { v.emplace_back(f.key, x ? "on" : "off"); }
     void operator()(const skill::FieldSpec& f, const double& x) { v.emplace_back(f.key, num(x)); }
+    void operator()(const skill::FieldSpec& f, const ArmVec& x) {
+      std::string s;
+      for (int j = 0; j < kArmDof; ++j) s += (j ? " " : "") + num(x[j]);
+      v.emplace_back(f.key, s);
+    }
     void obstacles(const world::ObstacleMap&) {}
   };
   std::vector<std::pair<std::string, std::string>> a, b;

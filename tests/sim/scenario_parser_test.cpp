@@ -154,6 +154,44 @@ TEST(ScenarioParser, TablesAndWallsReplaceTheObstacleMap) {
   EXPECT_DOUBLE_EQ(c.obstacles.boxes[0].top_z, 0.7);
 }
 
+TEST(ScenarioParser, ArmModelPayloadAndImpedanceGains) {
+  const auto d = parse_scenario("name = a\nduration = 1\n", "a.scn");
+  ASSERT_TRUE(d.ok) << d.error;
+  EXPECT_FALSE(d.scenario.dynamic_arm);  // kinematic by default
+  EXPECT_LT(d.scenario.payload, 0.0);
+  const auto r = parse_scenario("name = a\nduration = 1\narm = dynamic\npayload = 1.2\nimpedance_kp = 600\n"
+                                "impedance_kd = 50 50 50 50 30 25 15\n",
+                                "a.scn");
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_TRUE(r.scenario.dynamic_arm);
+  EXPECT_DOUBLE_EQ(r.scenario.payload, 1.2);
+  skill::SkillConfig c;
+  std::string err;
+  ASSERT_TRUE(apply_overrides(r.scenario, c, &err)) << err;
+  EXPECT_TRUE((c.impedance_kp.array() == 600.0).all()) << "one value for every joint";
+  EXPECT_DOUBLE_EQ(c.impedance_kd[5], 25.0);
+  const BadCase cases[] = {
+      {"name = a\nduration = 5\narm = stiff\n", "bad.scn:3: arm: expected kinematic|dynamic, got 'stiff'"},
+      {"name = a\nduration = 5\npayload = 4\n", "bad.scn:3: payload: 4 kg is outside [0, 3] kg"},
+  };
+  for (const auto& cs : cases) {
+    const auto b = parse_scenario(cs.text, "bad.scn");
+    EXPECT_FALSE(b.ok) << cs.text;
+    EXPECT_NE(b.error.find(cs.expect), std::string::npos) << "got: " << b.error << "\nwanted: " << cs.expect;
+  }
+  const BadCase gains[] = {
+      {"name = a\nduration = 5\nimpedance_kp = 1 2\n", "bad.scn:3: impedance_kp: expected 1 or 7 numbers, got 2"},
+      {"name = a\nduration = 5\nimpedance_kd = -8\n", "bad.scn:3: impedance_kd: -8 Nm s/rad is outside [0.01, 500]"},
+  };
+  for (const auto& cs : gains) {
+    const auto b = parse_scenario(cs.text, "bad.scn");
+    ASSERT_TRUE(b.ok) << b.error;
+    skill::SkillConfig g;
+    EXPECT_FALSE(apply_overrides(b.scenario, g, &err));
+    EXPECT_NE(err.find(cs.expect), std::string::npos) << "got: " << err << "\nwanted: " << cs.expect;
+  }
+}
+
 TEST(ScenarioParser, RelativeModelPathIsResolvedAgainstTheScenarioFolder) {
   const auto r = parse_scenario("name = a\nduration = 1\nmodel = ../model/x.wblm\n", "/tmp/s/scen/a.scn");
   ASSERT_TRUE(r.ok) << r.error;

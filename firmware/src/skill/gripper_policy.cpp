@@ -8,15 +8,17 @@ void GripperPolicy::reset(double grasp_tolerance, double release_tolerance) noex
   release_tol_ = release_tolerance;
 }
 
-void GripperPolicy::set_object_goal(bool pick, const Vec3& target) noexcept {
+void GripperPolicy::set_object_goal(bool pick, const Vec3& target, double tau_via) noexcept {
   pick_active_ = pick;
   pick_target_ = target;
+  pick_tau_ = tau_via;
+  prev_pick_distance_ = 1e300;
   holding_ = false;  // the object moved: if it was in the hand, the person took it
   placed_ = false;
   prev_place_distance_ = 1e300;
 }
 
-GripperTick GripperPolicy::tick(const Vec3& ee) noexcept {
+GripperTick GripperPolicy::tick(const Vec3& ee, double tau) noexcept {
   GripperTick t{};
   if (holding_) {
     const double d = (ee + grasp_offset_ - place_).norm();
@@ -27,11 +29,15 @@ GripperTick GripperPolicy::tick(const Vec3& ee) noexcept {
       t.released_now = true;
     }
     prev_place_distance_ = d;
-  } else if (pick_active_ && !placed_ && (ee - pick_target_).norm() < grasp_tol_) {
-    holding_ = true;
-    grasp_offset_ = pick_target_ - ee;
-    prev_place_distance_ = 1e300;
-    t.grasped_now = true;
+  } else if (pick_active_ && !placed_) {
+    const double d = (ee - pick_target_).norm();
+    if (d < grasp_tol_ && (tau >= pick_tau_ || d > prev_pick_distance_)) {
+      holding_ = true;
+      grasp_offset_ = pick_target_ - ee;
+      prev_place_distance_ = 1e300;
+      t.grasped_now = true;
+    }
+    prev_pick_distance_ = d;
   }
   t.closed = holding_;
   return t;

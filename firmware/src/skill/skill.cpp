@@ -62,6 +62,8 @@ Status Skill::init(const SkillConfig& config, const model::ModelImage& model, km
   cc.base_tracking_weight = config.base_weight;
   cc.posture_weight = config.posture_weight;
   cc.limit_margin = config.limit_margin;
+  cc.impedance_kp = config.impedance_kp;
+  cc.impedance_kd = config.impedance_kd;
   if (const Status s = controller_.configure(cc); s != Status::kOk) return fail(InitStage::kController, s);
 
   config_ = config;
@@ -92,9 +94,10 @@ Status Skill::start(const SkillInput& in) noexcept {
   tau_ = task_.tau_begin;
   ee_measured_ = ee.position;
   gripper_.reset(config_.grasp_tolerance, config_.release_tolerance);
-  gripper_.set_object_goal(false, task_.pick_position);
+  gripper_.set_object_goal(false, task_.pick_position, task_.tau_pick);
   gripper_.set_place_point(task_.place_position);
   encoded_object_ = task_.pick_position;
+  encoded_object_tau_ = task_.tau_pick;
   encoded_place_ = task_.place_position;
   have_object_sequence_ = have_place_sequence_ = false;
   counters_ = SkillCounters{};
@@ -165,7 +168,7 @@ Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
   out.arm = out.control.arm;
   if (out.control.mode == control::Mode::kTracking) {
     ee_measured_ = out.control.ee_position;
-    const GripperTick g = gripper_.tick(ee_measured_);
+    const GripperTick g = gripper_.tick(ee_measured_, tau_);
     out.grasped_now = g.grasped_now;
     out.released_now = g.released_now;
   }
@@ -242,7 +245,8 @@ void Skill::take_target(const SkillInput& in, SkillOutput& out) noexcept {
     gripper_.set_place_point(ev.target);
   } else {
     encoded_object_ = ev.target;
-    gripper_.set_object_goal(plan.pick, ev.target);
+    if (plan.changed) encoded_object_tau_ = plan.goal.t_via;
+    gripper_.set_object_goal(plan.pick, ev.target, encoded_object_tau_);
   }
 }
 

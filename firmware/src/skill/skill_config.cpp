@@ -30,6 +30,9 @@ struct Validator {
       fail(Status::kInvalidConfig, SkillProblem::kOutOfRange, f, v);
     }
   }
+  void operator()(const FieldSpec& f, const ArmVec& v) noexcept {
+    for (int j = 0; j < kArmDof; ++j) (*this)(f, v.coeff(j));
+  }
   void obstacles(const world::ObstacleMap& m) noexcept {
     if (status != Status::kOk || world::validate(m) == Status::kOk) return;
     status = Status::kInvalidConfig;

@@ -41,6 +41,7 @@ struct FieldCounter {
   std::size_t n = 0;
   void operator()(const FieldSpec&, const bool&) noexcept { ++n; }
   void operator()(const FieldSpec&, const double&) noexcept { ++n; }
+  void operator()(const FieldSpec&, const ArmVec&) noexcept { n += kArmDof; }
   void obstacles(const world::ObstacleMap&) noexcept {}
 };
 
@@ -84,6 +85,9 @@ struct Reader {
     if (!std::isfinite(v)) return fail(Status::kInvalidArgument, SkillProblem::kNonFinite, f.key, v);
     off += 8;
   }
+  void operator()(const FieldSpec& f, ArmVec& v) noexcept {
+    for (int j = 0; j < kArmDof; ++j) (*this)(f, v.coeffRef(j));
+  }
   void obstacles(world::ObstacleMap& m) noexcept {
     if (failed()) return;
     const double count = rd_f64(d + off);
@@ -118,6 +122,9 @@ struct Writer {
   void operator()(const FieldSpec&, const double& v) noexcept {
     wr_f64(d + off, v);
     off += 8;
+  }
+  void operator()(const FieldSpec& f, const ArmVec& v) noexcept {
+    for (int j = 0; j < kArmDof; ++j) (*this)(f, v.coeff(j));
   }
   void obstacles(const world::ObstacleMap& m) noexcept {
     wr_f64(d + off, static_cast<double>(m.count));

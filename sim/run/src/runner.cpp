@@ -57,6 +57,8 @@ bool Runner::setup(const Scenario& scenario, const ModelData& model, const RunOp
   cfg.base_start = scenario.base_start;
   cfg.object_start = scenario.object_start;
   cfg.arm_lag_s = scenario.arm_lag;
+  cfg.arm_model = scenario.dynamic_arm ? ArmModel::kDynamic : ArmModel::kKinematic;
+  if (scenario.payload >= 0.0) cfg.arm_dynamics.payload.mass = scenario.payload;
   cfg.mount = skill_config_.mount;
   cfg.base_length = skill_config_.footprint.length;
   cfg.base_width = skill_config_.footprint.width;

@@ -1,9 +1,11 @@
 #pragma once
 /// @file gripper_policy.hpp
 /// When the gripper closes and opens (the paper's Franka gripper "was preconfigured to close/open at defined
-/// positions", §3.3.2): it closes when the measured EE comes within SkillConfig::grasp_tolerance of an active pick
-/// target, and opens at the closest approach of the held object's reference point to the place point once it is
-/// within release_tolerance. A new object target while holding means the person took the object: the gripper
+/// positions", §3.3.2): it closes at the pick's via time when the measured EE is within
+/// SkillConfig::grasp_tolerance of the pick target (the reference passes the target there, at the contact
+/// velocity), or earlier at the closest approach if the EE is within tolerance and already moving away; it opens at
+/// the closest approach of the held object's reference point to the place point once it is within
+/// release_tolerance. A new object target while holding means the person took the object: the gripper
 /// opens. Pure logic on the measured EE position, no I/O.
 #include "wbl/types.hpp"
 
@@ -18,11 +20,12 @@ struct GripperTick {
 class GripperPolicy {
  public:
   void reset(double grasp_tolerance, double release_tolerance) noexcept;
-  /// The object goal changed: `pick` true = grasp at `target`. Opens the gripper if it was holding.
-  void set_object_goal(bool pick, const Vec3& target) noexcept;
+  /// The object goal changed: `pick` true = grasp at `target` at reference time tau_via [s]. Opens the gripper if
+  /// it was holding.
+  void set_object_goal(bool pick, const Vec3& target, double tau_via) noexcept;
   void set_place_point(const Vec3& place) noexcept { place_ = place; }
-  /// One tick at the measured EE position [m, W].
-  [[nodiscard]] GripperTick tick(const Vec3& ee) noexcept;
+  /// One tick at the measured EE position [m, W] and reference time tau [s].
+  [[nodiscard]] GripperTick tick(const Vec3& ee, double tau) noexcept;
 
   [[nodiscard]] bool holding() const noexcept { return holding_; }
   [[nodiscard]] bool placed() const noexcept { return placed_; }
@@ -32,6 +35,8 @@ class GripperPolicy {
   double grasp_tol_ = 0.02, release_tol_ = 0.03;
   bool pick_active_ = false;
   Vec3 pick_target_ = Vec3::Zero();
+  double pick_tau_ = 0.0;
+  double prev_pick_distance_ = 1e300;
   Vec3 place_ = Vec3::Zero();
   bool holding_ = false;
   bool placed_ = false;

@@ -200,6 +200,7 @@ class Skill {
   double tau_ = 0.0;
   Vec3 ee_measured_ = Vec3::Zero();
   Vec3 encoded_object_ = Vec3::Zero();
+  double encoded_object_tau_ = 0.0;  ///< [s] reference time at which the reference passes encoded_object_
   Vec3 encoded_place_ = Vec3::Zero();
   std::uint32_t object_sequence_ = 0, place_sequence_ = 0;
   bool have_object_sequence_ = false, have_place_sequence_ = false;

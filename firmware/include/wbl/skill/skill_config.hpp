@@ -39,6 +39,8 @@ struct SkillConfig {
   double base_weight = 1.0;     ///< [-] level-2 weight of the base-pose rows (paper: H_b = 1)
   double posture_weight = 1.0;  ///< [-] level-2 weight of the arm-posture rows (paper: H_a = 1)
   double limit_margin = 0.01;   ///< [-] fraction of the joint velocity/acceleration limits kept in reserve
+  ArmVec impedance_kp = ArmVec::Constant(20.0);  ///< [Nm/rad] eq. 8 stiffness (paper §3.2.1: 20)
+  ArmVec impedance_kd = ArmVec::Constant(8.0);   ///< [Nm s/rad] eq. 8 damping (paper §3.2.1: 8)
 
   // ---- Robot geometry ------------------------------------------------------------------------------------------
   kinematics::MountConfig mount{};  ///< arm base R in the base frame B [m] (paper §3.2.1: x = 0.3875 m)
@@ -50,8 +52,9 @@ struct SkillConfig {
 
 /// How a field is stored and checked. Every value is stored as an IEEE-754 double in the skill file.
 enum class FieldType : std::uint8_t {
-  kReal,  ///< a double in [min, max]
-  kFlag,  ///< a bool stored as 0 or 1
+  kReal,    ///< a double in [min, max]
+  kFlag,    ///< a bool stored as 0 or 1
+  kJoints,  ///< one double per arm joint (ArmVec), each in [min, max]; an override may give one value for all
 };
 
 /// One entry of the field table.
@@ -64,8 +67,8 @@ struct FieldSpec {
   const char* help;  ///< one line for `wbl skill` and the docs
 };
 
-/// Calls v(spec, value&) for every scalar field of `c` in file order (bool& for kFlag, double& for kReal), then
-/// v.obstacles(c.obstacles) for the obstacle map. The order is the skill file layout (version kSkillFormatVersion):
+/// Calls v(spec, value&) for every field of `c` in file order (bool& for kFlag, double& for kReal, ArmVec& for
+/// kJoints), then v.obstacles(c.obstacles) for the obstacle map. The order is the skill file layout (version kSkillFormatVersion):
 /// appending, removing or reordering a field requires a new format version.
 template <typename Config, typename Visitor>
 constexpr void visit_skill_fields(Config& c, Visitor&& v) {
@@ -88,6 +91,10 @@ constexpr void visit_skill_fields(Config& c, Visitor&& v) {
     c.posture_weight);
   v(FieldSpec{"limit_margin", "-", T::kReal, 0.0, 0.49, "joint velocity/acceleration limits kept in reserve"},
     c.limit_margin);
+  v(FieldSpec{"impedance_kp", "Nm/rad", T::kJoints, 0.1, 5000.0, "eq. 8 joint stiffness (1 value or 7)"},
+    c.impedance_kp);
+  v(FieldSpec{"impedance_kd", "Nm s/rad", T::kJoints, 0.01, 500.0, "eq. 8 joint damping (1 value or 7)"},
+    c.impedance_kd);
   v(FieldSpec{"mount_x", "m", T::kReal, -1.0, 1.0, "arm base in the base frame, x"}, c.mount.x);
   v(FieldSpec{"mount_y", "m", T::kReal, -1.0, 1.0, "arm base in the base frame, y"}, c.mount.y);
   v(FieldSpec{"mount_z", "m", T::kReal, 0.0, 2.0, "arm base in the base frame, z"}, c.mount.z);

@@ -14,6 +14,8 @@
 ///   object_start  = 3.687 0.423 0.93              # [m] W: the object at t = 0 (perception reports it from t = 0)
 ///   base_start    = 0 0 0                         # [m m rad] W: initial base pose
 ///   arm_lag       = 0                             # [s] first-order lag of the simulated arm joint loop
+///   arm           = kinematic                     # kinematic|dynamic: ideal servo, or the torque-driven plant
+///   payload       = 0.5                           # [kg] dynamic arm: mass carried while the object is grasped
 ///   table = <x_min> <x_max> <y_min> <y_max> <top> # [m] W: replaces the skill's obstacle map by the tables and
 ///   wall  = <x_min> <x_max> <y_min> <y_max> <top> #     walls given here (all of them, in file order)
 ///   # the person
@@ -61,6 +63,8 @@ struct Scenario {
   Vec3 object_start{3.687, 0.423, 0.93};
   BaseVec base_start = BaseVec::Zero();
   double arm_lag = 0.0;
+  bool dynamic_arm = false;      ///< arm = dynamic: the torque-driven plant (wbl/sim/arm_dynamics.hpp)
+  double payload = -1.0;         ///< [kg] < 0 = the plant's default (0.5 kg)
   bool obstacles_given = false;       ///< table/wall lines replace the skill's obstacle map
   world::ObstacleMap obstacles{};
   std::vector<int> obstacle_lines;    ///< source line of each obstacle
