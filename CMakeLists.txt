@@ -11,9 +11,11 @@ set(WBL_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address or u
 # Test oracles are host-only libraries (ALGLIB, Orocos KDL) with no arm64 build here: test areas that need one return
 # early when this is OFF (preset aarch64; tools/ci/tiers/30-aarch64.sh).
 option(WBL_TEST_ORACLES "Build the tests that need oracle libraries (ALGLIB, Orocos KDL)" ON)
-# The CI tiers that exclude the `slow` label at run time (sanitize, aarch64) also skip building those tests, and the
-# ALGLIB comparison program: the native tier builds and runs all of them.
-option(WBL_SLOW_TESTS "Build the tests labelled slow (and wbl_hqp_vs_alglib)" ON)
+# The CI tiers that exclude the `slow` label at run time (sanitize, aarch64) also skip building those tests: the
+# native tier builds and runs all of them.
+option(WBL_SLOW_TESTS "Build the tests labelled slow" ON)
+# Off: tests, benchmarks and oracles whose libraries are missing are left out with a message (cmake/WblOptionalDeps).
+option(WBL_REQUIRE_TEST_DEPS "Fail the configuration when a test or benchmark dependency is missing" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -23,6 +25,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(WblOptionalDeps)
 
 # ---- Build flags, on targets only ------------------------------------------------------------------------------------
 # -ffp-contract=off: no FMA contraction anywhere, so simulation runs are bit-identical across build types and the

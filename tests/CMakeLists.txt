@@ -1,6 +1,10 @@
 # Test suite. Each folder below tests/ with a CMakeLists.txt is one area (kmp, hqp, sim, can, ...), registered with
 # wbl_add_gtest(). Labels let CI pick tiers: "unit" (default), "slow", "vcan" (needs a kernel vcan), "bench-smoke".
-find_package(GTest REQUIRED)
+find_package(GTest QUIET)
+if(NOT GTest_FOUND)
+  wbl_missing_dependency("tests (tests/)" "GoogleTest (libgtest-dev)")
+  return()
+endif()
 
 add_library(wbl_test_support STATIC support/alloc_guard.cpp)
 add_library(wbl::test_support ALIAS wbl_test_support)

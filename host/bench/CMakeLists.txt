@@ -1,9 +1,38 @@
+# Shared HQP problem sets (header-only, include/wbl/bench/): the seeded problem generator and the ALGLIB QP-BLEIC
+# two-level wrapper (the paper's solver), used by wbl_bench_hqp below and by tests/hqp. Defined before the benchmark
+# switch below, since the tests need them in builds without benchmarks.
+if(TARGET wbl_fw_hqp)
+  add_library(wbl_hqp_problems INTERFACE)
+  add_library(wbl::hqp_problems ALIAS wbl_hqp_problems)
+  target_include_directories(wbl_hqp_problems INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(wbl_hqp_problems INTERFACE wbl::fw_hqp)
+  # ALGLIB (GPL, Debian libalglib-dev): benchmark and test code only, never linked into `wbl` or the firmware. The
+  # cross presets (no arm64 ALGLIB) set WBL_TEST_ORACLES=OFF.
+  if(WBL_TEST_ORACLES)
+    find_library(WBL_ALGLIB_LIBRARY alglib)
+    find_path(WBL_ALGLIB_INCLUDE libalglib/optimization.h)
+    if(WBL_ALGLIB_LIBRARY AND WBL_ALGLIB_INCLUDE)
+      add_library(wbl_alglib INTERFACE)
+      add_library(wbl::alglib ALIAS wbl_alglib)
+      target_link_libraries(wbl_alglib INTERFACE ${WBL_ALGLIB_LIBRARY})
+      target_include_directories(wbl_alglib SYSTEM INTERFACE ${WBL_ALGLIB_INCLUDE})
+    else()
+      wbl_missing_dependency("HQP vs ALGLIB (hqp_alglib_test, wbl_bench_hqp's ALGLIB rows, `wbl bench` comparison)"
+                             "ALGLIB (libalglib-dev)")
+    endif()
+  endif()
+endif()
+
 # Benchmarks (Google Benchmark). One executable per <name>_bench.cpp: wbl_bench_<name>, linked with the whole
 # firmware. A file <name>_bench.cmake beside it may add libraries: target_link_libraries(wbl_bench_<name> ...).
 if(NOT WBL_BUILD_BENCHMARKS)
   return()
 endif()
-find_package(benchmark REQUIRED)
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  wbl_missing_dependency("benchmarks (host/bench)" "Google Benchmark (libbenchmark-dev)")
+  return()
+endif()
 file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 foreach(_b IN LISTS _benches)
   get_filename_component(_n ${_b} NAME_WE)

@@ -1,19 +1,24 @@
 /// @file hqp_bench.cpp
-/// Issue 3 item 7: HQP solve time, ours vs ALGLIB QP-BLEIC (the paper's solver) on identical problems in one run.
-///   cold: independent random problems (reachable / saturated families of tests/hqp/hqp_problem_gen.hpp), each
+/// HQP solve time, ours vs ALGLIB QP-BLEIC (the paper's solver) on identical problems in one run: the project's one
+/// HQP-vs-ALGLIB program (`wbl bench` runs it with --json).
+///   cold: independent random problems (reachable / saturated families of wbl/bench/hqp_problem_gen.hpp), each
 ///         solved without warm start;
 ///   warm: the sequence of problems the controller builds along a shipped scenario (default: the reactive
 ///         pick-and-place, 31 k ticks, simulator in the loop), solved in order with the warm start as in the 1 kHz
 ///         loop (ALGLIB: each tick a fresh two-level solve, as the paper does). Without the simulator build, a
 ///         synthetic closed-loop trajectory.
 /// Per solver and set: median / p99 / p99.9 / max in microseconds, as the per-problem minimum over R repeats
-/// (noise-robust, hqp.md §3.5) and raw (every single timing).
+/// (noise-robust against a shared machine) and raw (every single timing).
 ///
 /// Usage: wbl_bench_hqp [--cold N] [--ticks N] [--repeats R] [--seed S] [--no-alglib]
 ///                      [--scenario FILE]   warm set: the controller's problems along this scenario (.scn)
 ///                      [--synthetic]       warm set: the synthetic trajectory (--ticks long)
 ///                      [--sequence FILE]   warm set read from FILE
 ///                      [--dump FILE]       write the warm set to FILE (same format)
+///        wbl_bench_hqp --json [--problems N] [--seed S]
+///                      one cold mixed set (every third problem saturated), one pass, both solvers; prints one JSON
+///                      object (ours/alglib median, p99, max in us, speedup, max iterations). Exit 3 if this build
+///                      has no ALGLIB.
 /// Sequence file format: one problem per line, 196 whitespace-separated numbers:
 ///   A0 (6x10 row-major, 60) b0 (6) A1 (10x10 row-major, 100) b1 (10) lo (10) hi (10).
 /// Run pinned: taskset -c 1 ./wbl_bench_hqp
@@ -33,9 +38,9 @@
 #include <benchmark/benchmark.h>  // DoNotOptimize only: this program times with its own loop
 
 #if defined(WBL_HQP_BENCH_ALGLIB)
-#include "hqp_alglib.hpp"
+#include "wbl/bench/hqp_alglib.hpp"
 #endif
-#include "hqp_problem_gen.hpp"
+#include "wbl/bench/hqp_problem_gen.hpp"
 #include "wbl/hqp/hqp.hpp"
 #if defined(WBL_HQP_BENCH_SCENARIO)
 #include <memory>
@@ -98,7 +103,7 @@ Timing time_set(const std::vector<WholeBodyHqpProblem>& set, int repeats, Solve&
   return t;
 }
 
-/// The machine yardstick of hqp.md §3.2 (`nullspace_qr`, 1.46 us median there): both levels solved with no bounds
+/// The machine yardstick (`nullspace_qr`): both levels solved with no bounds
 /// at all, level 1 by a QR of A0' and level 2 in its nullspace by a QR of A1 N. Not a valid answer when a bound is
 /// active; it times the unavoidable linear algebra, so ours / nullspace_qr compares machines of different speed.
 Eigen::Matrix<double, 10, 1> nullspace_qr(const WholeBodyHqpProblem& p) {
@@ -226,6 +231,53 @@ std::vector<WholeBodyHqpProblem> synthetic_sequence(int ticks, std::uint64_t see
   return seq;
 }
 
+/// --json: the comparison `wbl bench` reports (one pass over one cold mixed set, both solvers, cold starts).
+int compare_json(int problems, std::uint64_t seed) {
+#if defined(WBL_HQP_BENCH_ALGLIB)
+  Generator gen(seed);
+  std::vector<WholeBodyHqpProblem> set;
+  set.reserve(static_cast<std::size_t>(problems));
+  for (int i = 0; i < problems; ++i) set.push_back(gen.next(i % 3 == 0 ? Family::kSaturated : Family::kReachable).p);
+  WholeBodyHqp ours;
+  Settings st;
+  st.warm_start = false;  // independent random problems: cold starts for both solvers
+  if (ours.configure(st) != wbl::Status::kOk) return 1;
+  WholeBodyHqpResult r;
+  AlglibHqp<wbl::kDof, wbl::kHqpLevel1Rows, wbl::kHqpLevel2Rows> alg;
+  AlglibHqp<wbl::kDof, wbl::kHqpLevel1Rows, wbl::kHqpLevel2Rows>::Out ao;
+  for (std::size_t i = 0; i < std::min<std::size_t>(set.size(), 50); ++i) {  // ALGLIB allocates on its first solves
+    (void)ours.solve(set[i], r);
+    alg.solve(set[i], ao);
+  }
+  std::vector<double> t_ours, t_alg;
+  t_ours.reserve(set.size());
+  t_alg.reserve(set.size());
+  int max_iter = 0;
+  for (const auto& p : set) {
+    const auto t0 = Clock::now();
+    if (ours.solve(p, r) != wbl::Status::kOk) return 1;
+    const double us_ours = us_since(t0);
+    const auto t1 = Clock::now();
+    alg.solve(p, ao);
+    t_alg.push_back(us_since(t1));
+    t_ours.push_back(us_ours);
+    max_iter = std::max(max_iter, r.iterations);
+  }
+  const Stats so = stats(t_ours), sa = stats(t_alg);
+  std::printf("{\"problems\":%d,\"seed\":%llu,\"ours_median_us\":%.3f,\"ours_p99_us\":%.3f,\"ours_max_us\":%.3f,"
+              "\"alglib_median_us\":%.3f,\"alglib_p99_us\":%.3f,\"alglib_max_us\":%.3f,\"speedup_median\":%.2f,"
+              "\"ours_max_iterations\":%d}\n",
+              problems, static_cast<unsigned long long>(seed), so.median, so.p99, so.max, sa.median, sa.p99, sa.max,
+              so.median > 0 ? sa.median / so.median : 0.0, max_iter);
+  return 0;
+#else
+  (void)problems;
+  (void)seed;
+  std::fprintf(stderr, "wbl_bench_hqp: built without ALGLIB (libalglib-dev): no comparison\n");
+  return 3;
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -233,7 +285,8 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 0xBE7C4ULL;
   bool with_alglib = true;
   std::string seq_in, seq_out, scenario, warm_name = "warm-traj";
-  bool synthetic = false;
+  bool synthetic = false, json = false;
+  int json_problems = 2000;
 #if defined(WBL_HQP_BENCH_SCENARIO)
   scenario = WBL_DEFAULT_SCENARIO;
 #endif
@@ -246,6 +299,8 @@ int main(int argc, char** argv) {
     else if (arg("--sequence")) seq_in = argv[++i];
     else if (arg("--dump")) seq_out = argv[++i];
     else if (arg("--scenario")) scenario = argv[++i];
+    else if (arg("--problems")) json_problems = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--json") == 0) json = true;
     else if (std::strcmp(argv[i], "--synthetic") == 0) synthetic = true;
     else if (std::strcmp(argv[i], "--no-alglib") == 0) with_alglib = false;
     else {
@@ -253,6 +308,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (json) return compare_json(std::max(1, json_problems), seed);
   std::printf("wbl_bench_hqp: cold %d problems/family, warm %d ticks, %d repeats, seed %llu\n", cold_n, ticks, repeats,
               static_cast<unsigned long long>(seed));
 
@@ -341,7 +397,7 @@ int main(int argc, char** argv) {
         },
         false, [] {});
     row(sets.front().first.c_str(), "nullspace_qr", "min-of-R", stats(tn.min_us));
-    notes.emplace_back("nullspace_qr: both levels, no bounds (hqp.md 3.2 yardstick: 1.46 us median there)");
+    notes.emplace_back("nullspace_qr: both levels, no bounds (the machine yardstick: unavoidable linear algebra)");
   }
   for (const auto& [name, set] : sets) run(name, set, false);
   run(warm_name, seq, true);

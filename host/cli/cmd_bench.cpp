@@ -81,13 +81,13 @@ std::string json_escape(const std::string& s) {
 }
 
 std::string helper_path(const char* name) {
-  // Next to this program's build tree: <build>/host/cli/wbl -> <build>/host/rt/<name>.
+  // Next to this program's build tree: <build>/host/cli/wbl -> <build>/host/bench/<name>.
   std::array<char, 4096> self{};
   const ssize_t n = readlink("/proc/self/exe", self.data(), self.size() - 1);
   if (n <= 0) return "";
   std::string dir(self.data(), static_cast<std::size_t>(n));
   dir = dir.substr(0, dir.rfind('/'));
-  for (const std::string& cand : {dir + "/../rt/" + name, dir + "/" + name}) {
+  for (const std::string& cand : {dir + "/../bench/" + name, dir + "/" + name}) {
     if (access(cand.c_str(), X_OK) == 0) return cand;
   }
   return "";
@@ -236,10 +236,12 @@ int cmd_bench(int argc, char** argv) {
   }
   const Dist goal = dist(t_goal);
 
-  // ---- HQP vs ALGLIB ----
+  // ---- HQP vs ALGLIB: the benchmark program wbl_bench_hqp, when it was built with ALGLIB (exit 3 without) ----
   std::string hqp_json;
-  const std::string helper = helper_path("wbl_hqp_vs_alglib");
-  if (!helper.empty()) hqp_json = capture(helper + (quick ? " --problems 500" : " --problems 3000"));
+  const std::string helper = helper_path("wbl_bench_hqp");
+  if (!helper.empty()) {
+    hqp_json = capture(helper + (quick ? " --json --problems 500" : " --json --problems 3000") + " 2>/dev/null");
+  }
   const double hqp_ours = json_number(hqp_json, "ours_median_us"), hqp_alg = json_number(hqp_json, "alglib_median_us");
   const double hqp_ratio = json_number(hqp_json, "speedup_median");
 
@@ -291,7 +293,8 @@ int cmd_bench(int argc, char** argv) {
     std::printf("HQP solve (median): project %.2f us, ALGLIB QP-BLEIC %.2f us -> project is %.1fx faster\n",
                 hqp_ours, hqp_alg, hqp_ratio);
   } else {
-    std::printf("HQP vs ALGLIB: n/a (wbl_hqp_vs_alglib not built: WBL_TEST_ORACLES=OFF or no ALGLIB)\n");
+    std::printf("HQP vs ALGLIB: the comparison is not built (it needs libalglib-dev and libbenchmark-dev: "
+                "tools/ci/install_deps.sh test, then build the target wbl_bench_hqp)\n");
   }
   if (sim_wall > 0) {
     std::printf("simulation: %s, %.1f s simulated in %.2f s wall (%.1fx real time)\n", sim_name.c_str(), sim_time,

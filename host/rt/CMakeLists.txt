@@ -35,17 +35,6 @@ if(TARGET wbl_rt_control)
   target_link_libraries(wbl_tick_budget PRIVATE wbl::rt_budget wbl::build_options)
 endif()
 
-# wbl_hqp_vs_alglib — the project HQP vs the paper's ALGLIB QP-BLEIC on identical problems (for `wbl bench`). A
-# separate program: ALGLIB (GPL) is benchmark-only and never linked into `wbl` itself.
-if(WBL_TEST_ORACLES AND WBL_SLOW_TESTS AND TARGET wbl_fw_hqp AND EXISTS ${PROJECT_SOURCE_DIR}/tests/hqp/hqp_alglib.hpp)
-  add_executable(wbl_hqp_vs_alglib bench/hqp_vs_alglib.cpp)
-  target_include_directories(wbl_hqp_vs_alglib PRIVATE ${PROJECT_SOURCE_DIR}/tests/hqp)
-  target_link_libraries(wbl_hqp_vs_alglib PRIVATE wbl::fw_hqp alglib wbl::build_options)
-endif()
-if(TARGET wbl AND TARGET wbl_hqp_vs_alglib)
-  add_dependencies(wbl wbl_hqp_vs_alglib)  # `wbl bench` runs it
-endif()
-
 # wbl_rt_loop — the loop runner on the real clock with the robot-PC setup and its histogram (ACCEPTANCE.md).
 if(TARGET wbl_rt_budget)
   add_executable(wbl_rt_loop rt_loop_main.cpp)

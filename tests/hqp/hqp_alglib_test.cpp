@@ -7,9 +7,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "hqp_alglib.hpp"
+#include "wbl/bench/hqp_alglib.hpp"
 #include "hqp_kkt.hpp"
-#include "hqp_problem_gen.hpp"
+#include "wbl/bench/hqp_problem_gen.hpp"
 #include "wbl/hqp/hqp.hpp"
 
 namespace {

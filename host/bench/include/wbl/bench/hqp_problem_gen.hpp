@@ -1,9 +1,10 @@
 #pragma once
 /// @file hqp_problem_gen.hpp
-/// Seeded random problems of the project's HQP stack (hqp.md §3.1 families, project geometry), shared by the HQP
-/// tests and host/bench/hqp_bench.cpp. Test-side code: it has its own small MDH Panda Jacobian (robot_sim.md §1.1,
-/// Franka Hand TCP, arm link0 at (0.3875, 0, 0.508) in B) so the solver tests do not depend on the firmware
-/// kinematics component.
+/// Seeded random problems of the project's HQP stack (reachable and saturated families, project geometry), shared
+/// by the HQP benchmark (host/bench/hqp_bench.cpp) and the HQP tests (tests/hqp), which include it from here: tests
+/// may include host code, host code never includes tests/. It has its own small MDH Panda Jacobian (Franka FCI
+/// kinematics, Franka Hand TCP, arm link0 at (0.3875, 0, 0.508) in B) so the solver tests do not depend on the
+/// firmware kinematics component.
 ///
 /// Stack: x = dq (10 joint velocities, base rates in W), level 0 = J dq = v1 (6 rows), level 1 = I dq = t (10 rows:
 /// base tracking 3 + arm posture 7, written as ||dq - t||^2 = the paper's eq. 7 divided by dt^2), box = merged
@@ -24,7 +25,7 @@ using Jac = Eigen::Matrix<double, 6, 10>;
 inline constexpr double kDt = 1e-3;
 inline constexpr std::array<double, 7> kQMax{2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973};
 inline constexpr std::array<double, 7> kQMin{-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973};
-/// [x, y, yaw, q1..q7]: base 1.5 m/s, 1.5 m/s, 3 rad/s; Panda robot_sim.md §1.3.
+/// [x, y, yaw, q1..q7]: base 1.5 m/s, 1.5 m/s, 3 rad/s; Panda per the Franka FCI "Limits for Panda".
 inline constexpr std::array<double, 10> kVMax{1.5, 1.5, 3.0, 2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61};
 inline constexpr std::array<double, 10> kAMax{3.0, 3.0, 3.0, 15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0};
 
@@ -65,7 +66,7 @@ inline Jac whole_body_jacobian(const Vec10& q, Eigen::Vector3d* tcp = nullptr) {
 }
 
 enum class Family : int {
-  kReachable = 0,  ///< v1 = J x_f with x_f inside the box (hqp.md "nominal")
+  kReachable = 0,  ///< v1 = J x_f with x_f inside the box (the nominal case)
   kSaturated = 1,  ///< v1 needs 1-4 steps of acceleration: mostly unreachable
   kAblation = 2,   ///< reachable level 0, base-tracking rows zeroed (paper's "without" case): tie-break decides
 };

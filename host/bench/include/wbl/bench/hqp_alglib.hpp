@@ -1,8 +1,9 @@
 #pragma once
 /// @file hqp_alglib.hpp
 /// The paper's solver (§3.2.2): ALGLIB QP-BLEIC, two sequential QPs: level 0 on the box, then level 1 on the box with
-/// the linear equality A_0 x = A_0 x0* (x0* = ALGLIB's level-0 answer). Test/benchmark code only (GPL ALGLIB).
-/// The minqpstate objects and arrays are created once and reused (no allocation per solve after warm-up, hqp.md §4.6).
+/// the linear equality A_0 x = A_0 x0* (x0* = ALGLIB's level-0 answer). Benchmark and test code only (GPL ALGLIB,
+/// Debian libalglib-dev; target wbl::alglib, absent when ALGLIB is not installed). The minqpstate objects and arrays
+/// are created once and reused (no allocation per solve after warm-up).
 #include <libalglib/optimization.h>
 
 #include <Eigen/Core>
@@ -12,7 +13,7 @@ namespace wbl::hqp::testing {
 template <int N, int M0, int M1>
 class AlglibHqp {
  public:
-  /// epsx = 0: ALGLIB's automatic stopping rule (the paper's setting); hqp.md §4.6 also reports epsx = 1e-9.
+  /// epsx = 0: ALGLIB's automatic stopping rule (the paper's setting).
   explicit AlglibHqp(double epsx = 0.0) {
     alglib::minqpcreate(N, s0_);
     alglib::minqpcreate(N, s1_);
