@@ -7,8 +7,17 @@ foreach(_d IN LISTS _wbl_sim_run_deps)
     return()
   endif()
 endforeach()
-add_library(wbl_sim_run STATIC src/tick_log.cpp src/runner.cpp src/model_data.cpp src/report.cpp)
+# The replay page's script and style (src/replay/replay.js, replay.css) become string literals in a generated source
+# (re-generated when either changes).
+set(_replay ${CMAKE_CURRENT_SOURCE_DIR}/src/replay)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_replay}/replay.js ${_replay}/replay.css
+             ${_replay}/replay_assets.cpp.in)
+file(READ ${_replay}/replay.js WBL_REPLAY_JS)
+file(READ ${_replay}/replay.css WBL_REPLAY_CSS)
+configure_file(${_replay}/replay_assets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/replay_assets.cpp @ONLY)
+add_library(wbl_sim_run STATIC src/tick_log.cpp src/runner.cpp src/model_data.cpp src/report.cpp
+            src/mcap_writer.cpp src/log_mcap.cpp src/replay_html.cpp ${CMAKE_CURRENT_BINARY_DIR}/replay_assets.cpp)
 add_library(wbl::sim_run ALIAS wbl_sim_run)
-target_include_directories(wbl_sim_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(wbl_sim_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(wbl_sim_run PUBLIC wbl::sim ${_wbl_sim_run_deps} PRIVATE wbl::plot wbl::build_options)
-target_compile_definitions(wbl_sim_run PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(wbl_sim_run PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WBL_VERSION="${PROJECT_VERSION}")

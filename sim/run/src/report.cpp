@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "wbl/plot/svg_plot.hpp"
+#include "wbl/sim/run/log_mcap.hpp"
+#include "wbl/sim/run/replay_html.hpp"
 
 namespace wbl::sim::run {
 namespace {
@@ -283,7 +285,8 @@ std::string summary_markdown(const Summary& s) {
     << " rad | " << (s.base_tracking ? "follows the learned yaw" : "without: < " + fmt("%.2f", s.tol.yaw_without) + " rad")
     << " |\n\n";
   o << "Plots: `overview.svg` (like the paper's Figs 5-7), `topdown.svg`, `ee_world.svg`, `ee_arm_frame.svg`, "
-       "`base.svg`, `ee_velocity.svg`; per-tick log: `log.csv`.\n";
+       "`base.svg`, `ee_velocity.svg`; per-tick log: `log.csv` and `log.mcap` (Foxglove, PlotJuggler); the run to watch "
+       "in a browser: `replay.html`.\n";
   return o.str();
 }
 
@@ -604,6 +607,9 @@ bool write_report(const Runner& runner, const Summary& s, const std::string& dir
   const std::string csv = (fs::path(dir) / "log.csv").string();
   if (!runner.log().write_csv(csv, error)) return false;
   if (files) files->push_back(csv);
+  const std::string mcap = (fs::path(dir) / "log.mcap").string(), replay = (fs::path(dir) / "replay.html").string();
+  if (!write_log_mcap(runner, mcap, error) || !write_replay_html(runner, s, replay, error)) return false;
+  if (files) files->insert(files->end(), {mcap, replay});
 
   PlotData d{runner, s, runner.log().column(k_t)};
   const std::string subtitle = s.scenario + " | RMSE EE pos " + triple(s.rmse_ee_position) + " m, base " +
