@@ -153,7 +153,8 @@ bool write_replay_html(const Runner& runner, const Summary& s, const std::string
   num(d, cfg.base_width, 3);
   d += ',';
   num(d, cfg.mount.z, 3);
-  d += "],\"boxes\":[";
+  d += "],\"arm_points\":" + std::to_string(kinematics::kArmFrameCount + 1);
+  d += ",\"boxes\":[";
   for (int i = 0; i < cfg.scene.count; ++i) {
     const Box& b = cfg.scene.boxes[static_cast<std::size_t>(i)];
     if (i) d += ',';

@@ -8,7 +8,7 @@
   const D = JSON.parse(document.getElementById('wbl-data').textContent);
   const F = D.frames;
   const N = F.t.length;
-  const ARM_POINTS = 11;
+  const ARM_POINTS = D.arm_points;  // the arm base R, link1..link7, flange, hand TCP
   const C = {  // colours (Okabe-Ito palette where it matters); the base colour is unique on the page
     base: '#e69f00', baseEdge: '#8a5a00', link: '#d9d9d9', linkEdge: '#3a3a3a', ee: '#0072b2', ref: '#7a7a7a',
     object: '#009e73', table: '#e8dcc8', tableEdge: '#a08060', wall: '#9aa0a6', floor: '#ffffff', grid: '#e6e6e6',
@@ -43,7 +43,7 @@
   el('figcaption', {}, figTop, 'Top-down view of W (x right, y up; 1 grid square = 1 m)');
   const figOrbit = el('figure', {}, views);
   const orbitCanvas = el('canvas', { id: 'orbit', width: 640, height: 480 }, figOrbit);
-  el('figcaption', {}, figOrbit, '3-D view: drag to orbit, wheel to zoom, double-click to follow the robot');
+  el('figcaption', {}, figOrbit, '3-D view (walls shown low): drag to orbit, wheel to zoom, double-click to follow the robot');
   const tl = el('div', { class: 'timeline' }, main);
   const playButton = el('button', { id: 'play', title: 'play / pause (space)' }, tl, '\u25b6');
   const speedSelect = el('select', { id: 'speed', title: 'playback speed' }, tl);
@@ -67,9 +67,9 @@
   }
   const legend = el('div', { class: 'legend' }, panels);
   const swatch = (colour, text) => {
-    const i = el('i', {}, legend);
-    i.style.background = colour;
-    legend.appendChild(document.createTextNode(text));
+    const entry = el('span', { class: 'entry' }, legend);
+    el('i', {}, entry).style.background = colour;
+    entry.appendChild(document.createTextNode(text));
   };
   swatch(C.base, 'base footprint');
   swatch(C.link, 'Panda links');
@@ -235,14 +235,16 @@
 
   // ---- 3-D orbit view (perspective, painter's algorithm) ----
   const orbit = orbitCanvas.getContext('2d');
-  const cam = { az: -2.3, el: 0.55, dist: 0, target: [0, 0, 0.6], follow: false };
-  {
-    let bx = 0, by = 0;
-    for (let i = 0; i < N; ++i) { bx += F.base[3 * i]; by += F.base[3 * i + 1]; }
-    const gx = D.targets.length ? D.targets.reduce((s, g) => s + g.p[0], 0) / D.targets.length : bx / N;
-    const gy = D.targets.length ? D.targets.reduce((s, g) => s + g.p[1], 0) / D.targets.length : by / N;
-    cam.target = [(bx / N + gx) / 2, (by / N + gy) / 2, 0.6];
-    cam.dist = 3.2 + 0.6 * Math.hypot(gx - bx / N, gy - by / N);
+  const cam = { az: 0, el: 0, dist: 0, target: [0, 0, 0], follow: false };
+  {  // Frame what happens: the base's path and the targets, seen from the -y side.
+    let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
+    const add = (x, y) => { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); };
+    for (let i = 0; i < N; ++i) add(F.base[3 * i], F.base[3 * i + 1]);
+    for (const g of D.targets) add(g.p[0], g.p[1]);
+    cam.target = [(x0 + x1) / 2, (y0 + y1) / 2, 0.5];
+    cam.dist = Math.max(2.5, 0.55 * Math.hypot(x1 - x0, y1 - y0) / Math.tan(0.5 * 50 * Math.PI / 180));
+    cam.az = -1.85;
+    cam.el = 0.6;
   }
   function camera() {
     const t = cam.follow ? [F.base[3 * index], F.base[3 * index + 1], 0.6] : cam.target;
@@ -305,16 +307,17 @@
         ctx.globalAlpha = 1;
       } });
     };
+    // width: [m] across (drawn thinner with distance), or a negative number of pixels (paths).
     const addLine = (pts, colour, width, dash, edge) => {
       const P = pts.map((p) => project(K, p));
       if (P.some((p) => p[2] <= 0.05)) return;
       const depth = P.reduce((s, p) => s + p[2], 0) / P.length;
       items.push({ depth, draw: () => {
-        const w = width * K.focal / Math.max(depth, 0.3) / 500;
+        const w = width < 0 ? -width : Math.max(1, width * K.focal / Math.max(depth, 0.3));
         ctx.lineCap = 'round';
         ctx.lineJoin = 'round';
         ctx.setLineDash(dash || []);
-        if (edge) { ctx.strokeStyle = edge; ctx.lineWidth = w + 3; polyline(ctx, P); ctx.stroke(); }
+        if (edge) { ctx.strokeStyle = edge; ctx.lineWidth = w + 2; polyline(ctx, P); ctx.stroke(); }
         ctx.strokeStyle = colour;
         ctx.lineWidth = w;
         polyline(ctx, P);
@@ -342,34 +345,35 @@
       const l = Math.hypot(n[0], n[1], n[2]) || 1;
       return 0.75 + 0.3 * Math.abs((n[0] * light[0] + n[1] * light[1] + n[2] * light[2]) / l);
     };
+    // Walls only as a low skirting here (full height they would hide the room from the camera outside it).
     for (const b of D.boxes) {
       const corners = [[b[0], b[2]], [b[1], b[2]], [b[1], b[3]], [b[0], b[3]]];
-      for (const f of prismFaces(corners, 0, b[4])) {
-        addPoly(f, shade(b[5] ? C.table : C.wall, faceShade(f)), b[5] ? C.tableEdge : null, b[5] ? 1 : 0.22);
+      for (const f of prismFaces(corners, 0, b[5] ? b[4] : Math.min(b[4], 0.25))) {
+        addPoly(f, shade(b[5] ? C.table : C.wall, faceShade(f)), b[5] ? C.tableEdge : '#6d7378', 1);
       }
     }
     const fp = footprint(i);  // counter-clockwise seen from above, like the boxes' corners: outward faces
     for (const f of prismFaces(fp, 0.02, D.base_size[2])) addPoly(f, shade(C.base, faceShade(f)), C.baseEdge, 1);
     // Paths.
-    addLine(F.t.map((_, k) => v3(F.ref, k)), C.ref, 1.2, [6, 5]);
-    if (i > 0) addLine(F.t.slice(0, i + 1).map((_, k) => tcp(k)), C.ee, 1.6);
+    addLine(F.t.map((_, k) => v3(F.ref, k)), C.ref, -1.2, [6, 5]);
+    if (i > 0) addLine(F.t.slice(0, i + 1).map((_, k) => tcp(k)), C.ee, -2);
     // Arm links (one item per link so that they sort against each other) and the hand.
     for (let k = 0; k + 1 < ARM_POINTS; ++k) {
       const a = armPoint(i, k), b = armPoint(i, k + 1);
       if (Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]) < 1e-6) continue;
-      addLine([a, b], C.link, 9, null, C.linkEdge);
+      addLine([a, b], C.link, 0.08, null, C.linkEdge);
     }
     const p = tcp(i), f = v3(F.finger, i), w = 0.04;
     addLine([[p[0] + w * f[0], p[1] + w * f[1], p[2] + w * f[2]], [p[0] - w * f[0], p[1] - w * f[1], p[2] - w * f[2]]],
-            C.linkEdge, 4);
+            C.linkEdge, 0.02);
     // Object (a bottle, 0.2 m tall around its reference point) and the targets.
     const o = objectAt(i);
-    addLine([[o[0], o[1], o[2] - 0.1], [o[0], o[1], o[2] + 0.08]], C.object, 7);
+    addLine([[o[0], o[1], o[2] - 0.1], [o[0], o[1], o[2] + 0.08]], C.object, 0.06);
     for (const g of D.targets) {
       const colour = moveColour(g.move);
-      addLine([[g.p[0] - 0.05, g.p[1], g.p[2]], [g.p[0] + 0.05, g.p[1], g.p[2]]], colour, 2.5);
-      addLine([[g.p[0], g.p[1] - 0.05, g.p[2]], [g.p[0], g.p[1] + 0.05, g.p[2]]], colour, 2.5);
-      addLine([[g.p[0], g.p[1], g.p[2] - 0.05], [g.p[0], g.p[1], g.p[2] + 0.05]], colour, 2.5);
+      addLine([[g.p[0] - 0.05, g.p[1], g.p[2]], [g.p[0] + 0.05, g.p[1], g.p[2]]], colour, -2.5);
+      addLine([[g.p[0], g.p[1] - 0.05, g.p[2]], [g.p[0], g.p[1] + 0.05, g.p[2]]], colour, -2.5);
+      addLine([[g.p[0], g.p[1], g.p[2] - 0.05], [g.p[0], g.p[1], g.p[2] + 0.05]], colour, -2.5);
     }
     items.sort((a, b) => b.depth - a.depth);
     for (const it of items) it.draw();
