@@ -39,10 +39,10 @@
   if (D.failures.length) el('div', { class: 'failures' }, main, 'Failed checks: ' + D.failures.join('; '));
   const views = el('div', { class: 'views' }, main);
   const figTop = el('figure', {}, views);
-  const topCanvas = el('canvas', { id: 'top', width: 640, height: 480 }, figTop);
+  const topCanvas = el('canvas', { id: 'top', width: 600, height: 450 }, figTop);
   el('figcaption', {}, figTop, 'Top-down view of W (x right, y up; 1 grid square = 1 m)');
   const figOrbit = el('figure', {}, views);
-  const orbitCanvas = el('canvas', { id: 'orbit', width: 640, height: 480 }, figOrbit);
+  const orbitCanvas = el('canvas', { id: 'orbit', width: 600, height: 450 }, figOrbit);
   el('figcaption', {}, figOrbit, '3-D view (walls shown low): drag to orbit, wheel to zoom, double-click to follow the robot');
   const tl = el('div', { class: 'timeline' }, main);
   const playButton = el('button', { id: 'play', title: 'play / pause (space)' }, tl, '\u25b6');
