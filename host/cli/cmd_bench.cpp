@@ -118,7 +118,13 @@ void usage(std::FILE* f) {
                "               CLOCK_MONOTONIC for SECONDS (default 5): wake latency / execution histograms, overruns\n"
                "  hqp          project HQP vs ALGLIB QP-BLEIC (paper §3.2.2) on identical seeded problems\n"
                "  kmp update   ReactiveReference::set_goal (M-KMP + via insertion + anchor + Schur re-solve), shipped model\n"
-               "  sim          wall time of a whole scenario (default reactive_pick_and_place) without logging\n");
+               "  sim          wall time of a whole scenario (default reactive_pick_and_place) without logging\n\n"
+               "  --json FILE      also write the figures as JSON to FILE\n"
+               "  --quick          fewer ticks, problems and updates; paced loop at most 1 s\n"
+               "  --paced SECONDS  length of the paced 1 kHz loop (0 = skip it)\n"
+               "  --scenario NAME  the scenario of the simulation-speed figure\n\n"
+               "exit status: 0 = measured, 1 = a measurement could not run or FILE could not be written,\n"
+               "             2 = usage error\n");
 }
 
 }  // namespace

@@ -25,12 +25,13 @@ void run_usage(std::FILE* f) {
                "  <scenario>     a scenario file, or the name of a shipped one (wbl scenarios)\n"
                "  --model FILE   learned model file (default: the scenario's `model`, else %s)\n"
                "  --out DIR      output folder (default: out/<scenario name>)\n"
-               "  --quiet        no progress line, no summary on stdout\n"
+               "  --quiet, -q    no progress line, no summary on stdout\n"
                "  --hal socketcan --iface IF   drive the gateway (or `wbl gateway --iface IF`) over CAN instead of\n"
                "                 the in-process simulator (which then runs as the local twin)\n"
                "  --lockstep     with socketcan: simulated time, tick by tick with `wbl gateway --lockstep`\n\n"
-               "writes: summary.md, summary.json (RMSE of eq. 9 + checks), log.csv (per tick), overview.svg,\n"
-               "        topdown.svg, ee_world.svg, ee_arm_frame.svg, base.svg, ee_velocity.svg\n"
+               "writes: summary.md, summary.json (RMSE of eq. 9 + checks), log.csv and log.mcap (per tick),\n"
+               "        replay.html (the run to watch in a browser), overview.svg, topdown.svg, ee_world.svg,\n"
+               "        ee_arm_frame.svg, base.svg, ee_velocity.svg\n"
                "exit status: 0 = all checks passed, 1 = a check failed, 2 = bad arguments/files\n",
                sim::run::default_model_path().c_str());
 }

@@ -35,9 +35,12 @@ int cmd_scenarios(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
       std::printf("usage: wbl scenarios\n  lists the scenario files shipped in host/data/scenarios/ (run one with "
-                  "`wbl run <name>`)\n");
-      return 0;
+                  "`wbl run <name>`)\n\nexit status: 0 = every file is valid, 1 = a file is invalid (listed), "
+                  "2 = usage error\n");
+      return kExitPass;
     }
+    std::fprintf(stderr, "wbl scenarios: unknown argument '%s' (it takes none; wbl help scenarios)\n", argv[i]);
+    return kExitUsage;
   }
   namespace fs = std::filesystem;
   const std::string dir = scenarios_dir();
@@ -59,7 +62,7 @@ int cmd_scenarios(int argc, char** argv) {
       ++bad;
     }
   }
-  return bad == 0 ? 0 : 1;
+  return bad == 0 ? kExitPass : kExitChecksFailed;
 }
 
 }  // namespace wbl::cli

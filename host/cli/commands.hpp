@@ -7,6 +7,15 @@
 
 namespace wbl::cli {
 
+/// Exit status of `wbl` and of every command (documented in `wbl --help` and README).
+enum ExitCode : int {
+  kExitPass = 0,          ///< done; for commands that check something (run, scenarios): every check passed
+  kExitChecksFailed = 1,  ///< the command ran to the end but a check failed (a target missed, an invalid file listed)
+  kExitUsage = 2,         ///< usage or input error: unknown option, missing argument, unreadable or invalid input
+};
+inline constexpr const char* kExitStatusHelp =
+    "exit status: 0 = passed, 1 = checks failed (the run or listing completed), 2 = usage or input error\n";
+
 struct Command {
   const char* name;     ///< subcommand word
   const char* summary;  ///< one line for `wbl --help`

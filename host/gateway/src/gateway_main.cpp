@@ -29,7 +29,10 @@ void usage(std::FILE* f, const char* cmd) {
                "  --duration S      [s] simulated time to run (default: the scenario's, else until stopped)\n"
                "  --summary FILE    write the final plant state (key = value) on exit\n"
                "  --idle-exit S     [s] exit after S s without frames (default 5; 0 = never)\n"
-               "  --command-timeout-ms N   gateway command watchdog (default 20)\n",
+               "  --command-timeout-ms N   gateway command watchdog (default 20)\n"
+               "  --quiet, -q       no start line, no summary on stdout\n\n"
+               "exit status: 0 = stopped normally, 1 = the CAN interface or the summary file failed,\n"
+               "             2 = usage or input error\n",
                cmd);
 }
 
