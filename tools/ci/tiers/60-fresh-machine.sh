@@ -3,8 +3,9 @@
 # (--variant=minbase: nothing but apt, dpkg and the essential packages) into build/fresh-machine/rootfs, the checkout
 # is copied in (git archive of HEAD; WBL_FRESH_SOURCE=tree copies the working tree without build/ and out/), and
 # tools/run.sh runs there under chroot as root with a clean environment: it installs the "run" package set, builds
-# `wbl` and runs the shipped pick-and-place. Then every package of the "run" set is shown in use (a file of it was
-# read by the build or run), so the set is sufficient and has nothing in it that the main job does not use.
+# `wbl` and runs the shipped pick-and-place. Then `wbl bench` must say that its ALGLIB comparison is not built (ALGLIB
+# is test-only), and every package of the "run" set is shown in use (a file of it was read by the build or run), so
+# the set is sufficient and has nothing in it that the main job does not use.
 # The package mirror is the one this machine's apt uses (with its proxy and date-check settings). Needs root (mount,
 # chroot) and network access to that mirror; installs debootstrap itself. The rootfs is removed on exit
 # (WBL_FRESH_KEEP=1 keeps it, unmounted).
@@ -94,16 +95,14 @@ fi
 # ---- the main command, as a new user runs it ----
 mount -t proc proc "$rootfs/proc"
 mount -t sysfs sysfs "$rootfs/sys"
-guest() {
-  chroot "$rootfs" /usr/bin/env -i HOME=/root LANG=C.UTF-8 TERM=dumb \
-    PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin /bin/bash -c "$1"
-}
+# guest <script>: runs a bash script in the fresh system as root with a clean environment (nothing of this
+# machine's, such as a compiler launcher, leaks in).
+guest_env=(/usr/bin/env -i HOME=/root LANG=C.UTF-8 TERM=dumb PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin)
+guest() { chroot "$rootfs" "${guest_env[@]}" /bin/bash -c "$1"; }
 echo "60-fresh-machine: running tools/run.sh in the fresh system (log: $log)"
 t0=$(date +%s)
 set +e
-timeout 3600 chroot "$rootfs" /usr/bin/env -i HOME=/root LANG=C.UTF-8 TERM=dumb \
-  PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin /bin/bash -c 'cd /root/wbl && tools/run.sh' \
-  >"$log" 2>&1
+timeout 3600 chroot "$rootfs" "${guest_env[@]}" /bin/bash -c 'cd /root/wbl && tools/run.sh' >"$log" 2>&1
 rc=$?
 set -e
 t_run=$(( $(date +%s) - t0 ))
@@ -118,6 +117,13 @@ case "$fresh_expect" in
       { echo "60-fresh-machine: FAILED: expected a completed run with failed checks (exit 1, FAIL), got $rc" >&2
         exit 1; } ;;
 esac
+
+# ---- without ALGLIB (a test-only library), wbl bench says that its HQP-vs-ALGLIB comparison is not built ----
+bench=$(guest 'cd /root/wbl && build/release/host/cli/wbl bench --quick --paced 0 2>&1') ||
+  { printf '%s\n' "$bench" | tail -n 20 >&2; echo "60-fresh-machine: FAILED: wbl bench failed" >&2; exit 1; }
+printf '%s\n' "$bench" | grep 'HQP vs ALGLIB'
+printf '%s\n' "$bench" | grep -q 'HQP vs ALGLIB: the comparison is not built' ||
+  { echo "60-fresh-machine: FAILED: wbl bench does not say that the ALGLIB comparison is not built" >&2; exit 1; }
 
 # ---- every "run" package in use ----
 # Files the main job used: every header the build read (ninja's dependency log), the tools it ran (with their
