@@ -81,13 +81,13 @@ std::string json_escape(const std::string& s) {
 }
 
 std::string helper_path(const char* name) {
-  // Next to this program's build tree: <build>/host/cli/wbl -> <build>/host/rt/<name>.
+  // Next to this program's build tree: <build>/host/cli/wbl -> <build>/host/bench/<name>.
   std::array<char, 4096> self{};
   const ssize_t n = readlink("/proc/self/exe", self.data(), self.size() - 1);
   if (n <= 0) return "";
   std::string dir(self.data(), static_cast<std::size_t>(n));
   dir = dir.substr(0, dir.rfind('/'));
-  for (const std::string& cand : {dir + "/../rt/" + name, dir + "/" + name}) {
+  for (const std::string& cand : {dir + "/../bench/" + name, dir + "/" + name}) {
     if (access(cand.c_str(), X_OK) == 0) return cand;
   }
   return "";
@@ -118,7 +118,13 @@ void usage(std::FILE* f) {
                "               CLOCK_MONOTONIC for SECONDS (default 5): wake latency / execution histograms, overruns\n"
                "  hqp          project HQP vs ALGLIB QP-BLEIC (paper §3.2.2) on identical seeded problems\n"
                "  kmp update   ReactiveReference::set_goal (M-KMP + via insertion + anchor + Schur re-solve), shipped model\n"
-               "  sim          wall time of a whole scenario (default reactive_pick_and_place) without logging\n");
+               "  sim          wall time of a whole scenario (default reactive_pick_and_place) without logging\n\n"
+               "  --json FILE      also write the figures as JSON to FILE\n"
+               "  --quick          fewer ticks, problems and updates; paced loop at most 1 s\n"
+               "  --paced SECONDS  length of the paced 1 kHz loop (0 = skip it)\n"
+               "  --scenario NAME  the scenario of the simulation-speed figure\n\n"
+               "exit status: 0 = measured, 1 = a measurement could not run or FILE could not be written,\n"
+               "             2 = usage error\n");
 }
 
 }  // namespace
@@ -237,10 +243,12 @@ int cmd_bench(int argc, char** argv) {
   }
   const Dist goal = dist(t_goal);
 
-  // ---- HQP vs ALGLIB ----
+  // ---- HQP vs ALGLIB: the benchmark program wbl_bench_hqp, when it was built with ALGLIB (exit 3 without) ----
   std::string hqp_json;
-  const std::string helper = helper_path("wbl_hqp_vs_alglib");
-  if (!helper.empty()) hqp_json = capture(helper + (quick ? " --problems 500" : " --problems 3000"));
+  const std::string helper = helper_path("wbl_bench_hqp");
+  if (!helper.empty()) {
+    hqp_json = capture(helper + (quick ? " --json --problems 500" : " --json --problems 3000") + " 2>/dev/null");
+  }
   const double hqp_ours = json_number(hqp_json, "ours_median_us"), hqp_alg = json_number(hqp_json, "alglib_median_us");
   const double hqp_ratio = json_number(hqp_json, "speedup_median");
 
@@ -292,7 +300,8 @@ int cmd_bench(int argc, char** argv) {
     std::printf("HQP solve (median): project %.2f us, ALGLIB QP-BLEIC %.2f us -> project is %.1fx faster\n",
                 hqp_ours, hqp_alg, hqp_ratio);
   } else {
-    std::printf("HQP vs ALGLIB: n/a (wbl_hqp_vs_alglib not built: WBL_TEST_ORACLES=OFF or no ALGLIB)\n");
+    std::printf("HQP vs ALGLIB: the comparison is not built (it needs libalglib-dev and libbenchmark-dev: "
+                "tools/ci/install_deps.sh test, then build the target wbl_bench_hqp)\n");
   }
   if (sim_wall > 0) {
     std::printf("simulation: %s, %.1f s simulated in %.2f s wall (%.1fx real time)\n", sim_name.c_str(), sim_time,
