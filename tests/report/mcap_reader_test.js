@@ -4,7 +4,7 @@
 // (summary CRC, statistics, chunk indexes) and seeks by time; the data-section CRC matches; every channel has a JSON
 // Schema its messages conform to; every per-tick channel has one message per log row at log time = t, whose fields
 // equal the CSV columns (this file's own field -> column table); the KMP updates are exactly the rows with
-// goal_update = 1 (plus the place goal set before the first tick); the fault channel changes exactly where the
+// goal_update = 1 among the skill's goal decisions; the fault channel changes exactly where the
 // columns do; every CSV column is carried by some channel.
 'use strict';
 const fs = require('node:fs');
@@ -178,26 +178,23 @@ async function main() {
   const hqpNames = ['optimal', 'iteration_limit', 'invalid_input'];
   check((parsed['/wbl/hqp'] || []).every((m) => m.outcome_name === hqpNames[m.outcome]), '/wbl/hqp outcome names');
 
-  // ---- KMP updates: the rows with goal_update = 1, plus goals set before the first tick ----
+  // ---- KMP goal decisions: one message per target the skill took; the applied updates are the rows with
+  //      goal_update = 1 (same time, same status) ----
   const kmp = parsed['/wbl/kmp/update'] || [];
   const kmpTimes = (byTopic['/wbl/kmp/update'] || []).map((m) => m.logTime);
   const updateRows = [];
   for (let i = 0; i < n; ++i) if (log.value(i, 'goal_update') === 1) updateRows.push(i);
-  const onTick = kmp.filter((m) => m.on_tick);
-  check(onTick.length === updateRows.length && updateRows.length > 0,
-        '/wbl/kmp/update: ' + onTick.length + ' tick updates, log has ' + updateRows.length);
-  let k = 0;
-  for (const [j, m] of kmp.entries()) {
-    if (!m.on_tick) {
-      check(m.t <= log.value(0, 't') && m.event && m.event.kind === 'place', 'setup update is the place goal B');
-      continue;
-    }
-    const i = updateRows[k++];
-    if (i === undefined) break;
+  const applied = [];
+  for (const [j, m] of kmp.entries()) if (m.event && m.event.changed && m.status === 0) applied.push(j);
+  check(applied.length === updateRows.length && updateRows.length > 0,
+        '/wbl/kmp/update: ' + applied.length + ' applied updates, log has ' + updateRows.length);
+  for (let k = 0; k < Math.min(applied.length, updateRows.length); ++k) {
+    const j = applied[k], i = updateRows[k], m = kmp[j];
     check(kmpTimes[j] === BigInt(Math.round(log.value(i, 't') * 1e9)), '/wbl/kmp/update at row ' + i + ': time');
-    check(m.status === log.value(i, 'goal_status') && m.target_sequence === log.value(i, 'obj_seq'),
-          '/wbl/kmp/update at row ' + i + ': status and sequence');
-    check(m.event && m.event.move === m.target_sequence, '/wbl/kmp/update at row ' + i + ': the move of this sequence');
+    check(m.status === log.value(i, 'goal_status'), '/wbl/kmp/update at row ' + i + ': status');
+    // The object's sequence 1 is its start position, sequence k + 2 the scenario's move k (move number k + 1).
+    check(m.event.kind === 'place' || m.event.move === m.target_sequence - 1,
+          '/wbl/kmp/update at row ' + i + ': the move of this sequence');
   }
 
   // ---- faults: a message at the first row and at every change, equal to the columns ----

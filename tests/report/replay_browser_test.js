@@ -134,7 +134,8 @@ async function main() {
 
     // Timeline: one mark per move, grasp and release.
     const marks = await page.evaluate("document.querySelectorAll('#marks .mark').length");
-    const expected = summary.targets.length + (summary.pick.grasped ? 1 : 0) + (summary.place.placed ? 1 : 0);
+    const moves = summary.targets.filter((t) => t.move > 0 && t.changed && t.status === 'ok').length;
+    const expected = moves + (summary.pick.grasped ? 1 : 0) + (summary.place.placed ? 1 : 0);
     check(marks === expected, 'timeline marks: ' + marks + ' (moves + grasp + release = ' + expected + ')');
     // Play advances the time.
     await page.evaluate('wblReplay.seek(1); wblReplay.play()');

@@ -237,15 +237,17 @@ bool write_log_mcap(const RunRecord& runner, const std::string& path, std::strin
   const auto ch_hqp = channel("/wbl/hqp", "wbl.HqpOutcome", hqp_schema);
 
   std::string kmp_schema = schema_head("wbl.KmpUpdate",
-                                       "Algorithm 1 ran: a new goal went into the reactive reference (set_goal)");
+                                       "a goal decision of the skill (Algorithm 1): applied, already encoded, or refused");
   kmp_schema +=
-      "\"t\":" + schema_property(Kind::kNumber, "[s] simulation time of the update") +
-      ",\"on_tick\":" + schema_property(Kind::kBool, "true: a control tick ran it (log goal_update = 1); false: setup") +
-      ",\"status\":" + schema_property(Kind::kInteger, "wbl::Status of set_goal (0 = ok)") +
+      "\"t\":" + schema_property(Kind::kNumber, "[s] run time of the tick that took the target") +
+      ",\"on_tick\":" + schema_property(Kind::kBool, "always true: the skill takes targets in its tick") +
+      ",\"status\":" + schema_property(Kind::kInteger, "wbl::Status of the decision (0 = ok)") +
       ",\"status_name\":{\"type\":\"string\"}" +
       ",\"target_sequence\":" + schema_property(Kind::kInteger, "perception's target sequence number") +
       ",\"event\":{\"type\":\"object\",\"description\":\"the goal: a human move of the object, or the place goal B\","
-      "\"properties\":{\"move\":" + schema_property(Kind::kInteger, "1-based scenario move; 0 = the place goal B") +
+      "\"properties\":{\"move\":" + schema_property(Kind::kInteger, "1-based scenario move; 0 = the start or the place point") +
+      ",\"changed\":" + schema_property(Kind::kBool, "false: the reference already encoded the target (no update)") +
+      ",\"refusal\":{\"type\":\"string\"}" +
       ",\"kind\":{\"type\":\"string\",\"enum\":[\"pick\",\"reach\",\"place\"]}" +
       ",\"target\":" + schema_property(Kind::kXyz, "[m] target EE position, W") +
       ",\"t_via\":" + schema_property(Kind::kNumber, "[s] when the EE should be there") +
@@ -308,7 +310,11 @@ bool write_log_mcap(const RunRecord& runner, const std::string& path, std::strin
     m += ",\"target_sequence\":";
     number(m, sequence);
     if (e != nullptr) {
-      m += ",\"event\":{\"move\":" + std::to_string(e->move_index + 1) + ",\"kind\":";
+      m += ",\"event\":{\"move\":" + std::to_string(e->move_index + 1) + ",\"changed\":";
+      m += e->goal.changed ? "true" : "false";
+      m += ",\"refusal\":";
+      quoted(m, skill::to_string(e->goal.refusal));
+      m += ",\"kind\":";
       quoted(m, e->goal.role == hal::TargetRole::kPlace ? "place" : e->goal.pick ? "pick" : "reach");
       m += ",\"target\":";
       triple(m, kXyzNames, e->goal.target[0], e->goal.target[1], e->goal.target[2]);
