@@ -1,1 +1,1 @@
-wbl_firmware_component(world DEPS core)
+wbl_firmware_component(world DEPS core kinematics kmp)
