@@ -1,4 +1,13 @@
 # World geometry: distances (dense-sampling and finite-difference oracles), the arm reach shell and base placement
 # (brute-force grid search and a damped-least-squares IK oracle), the M-KMP out-of-demonstration measure.
-wbl_add_gtest(world_test SOURCES distance_test.cpp arm_reach_test.cpp base_placement_test.cpp LIBS wbl::fw_world)
+wbl_add_gtest(world_test
+  SOURCES distance_test.cpp arm_reach_test.cpp base_placement_test.cpp demonstration_novelty_test.cpp
+  LIBS wbl::fw_world)
 target_include_directories(world_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The measure on the shipped model file (parsed with the host learning tools' reader).
+if(TARGET wbl::learning)
+  wbl_add_gtest(world_model_test SOURCES shipped_novelty_test.cpp LIBS wbl::fw_world wbl::learning)
+  target_include_directories(world_model_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/learning)
+  target_compile_definitions(world_model_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
