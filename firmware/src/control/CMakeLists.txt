@@ -1,1 +1,1 @@
-wbl_firmware_component(control DEPS core kinematics dynamics hqp)
+wbl_firmware_component(control DEPS core kinematics dynamics hqp world)
