@@ -68,6 +68,8 @@ Status BasePlacement::configure(const BasePlacementConfig& c) noexcept {
   }
   config_ = c;
   configured_ = true;
+  cone_cos_ = std::cos(c.reach.cone);
+  cone_sin_ = std::sin(c.reach.cone);
   // With a cone of at most 90 deg every reachable link7 is at least mount.x ahead of the base origin; if that
   // clears the footprint's front by self_clearance (plus the hand-axis tilt), the own-footprint rule never binds.
   const double tilt = kHandLength * std::sin(kHandAxisTolerance);
@@ -146,13 +148,16 @@ bool BasePlacement::solve_at_yaw(double yaw, const Vec3& link7, const Vec3& targ
                                  double bound2, Vec2& best, double& best2) noexcept {
   const double c = std::cos(yaw);
   const double s = std::sin(yaw);
+  const Vec2 heading(c, s);
   const kinematics::MountConfig& m = config_.mount;
   planar::FreePointProblem& pr = problem_;
   pr.p0 = p0_;
   pr.sector.centre = horizontal(link7) - Vec2(c * m.x - s * m.y, s * m.x + c * m.y);
   pr.sector.r_lo = rho_lo_;
   pr.sector.r_hi = rho_hi_;
-  pr.sector.mid = yaw + kPi;  // base positions lie behind link7 as seen along the heading
+  // Base positions lie behind link7 as seen along the heading, within the cone either side.
+  pr.sector.from = planar::turned(-heading, cone_cos_, -cone_sin_);
+  pr.sector.to = planar::turned(-heading, cone_cos_, cone_sin_);
   pr.sector.half = config_.reach.cone;
   // The sector alone already costs at least its radial gap from p0.
   const double d0 = (p0_ - pr.sector.centre).norm();
@@ -171,7 +176,7 @@ bool BasePlacement::solve_at_yaw(double yaw, const Vec3& link7, const Vec3& targ
     if (box_disc_lower_bound(o, grown, pr.sector.centre) >= rho_hi_) continue;
     if (box_disc_lower_bound(o, grown, p0_) >= reach_bound) continue;
     planar::Polygon& poly = polygons_[static_cast<std::size_t>(pr.count)];
-    planar::make_configuration_obstacle(o, a, b, yaw, poly);
+    planar::make_configuration_obstacle(o, a, b, heading, poly);
     if (planar::distance_lower_bound(poly, pr.sector.centre) >= rho_hi_ + config_.clearance) continue;
     if (planar::distance_lower_bound(poly, p0_) >= reach_bound + config_.clearance) continue;
     pr.polygons[static_cast<std::size_t>(pr.count)] = &poly;
@@ -180,7 +185,7 @@ bool BasePlacement::solve_at_yaw(double yaw, const Vec3& link7, const Vec3& targ
   }
   if (self_constraint_) {
     planar::Polygon& poly = polygons_[static_cast<std::size_t>(pr.count)];
-    planar::make_rectangle(horizontal(target), a, b, yaw, poly);
+    planar::make_rectangle(horizontal(target), a, b, heading, poly);
     pr.polygons[static_cast<std::size_t>(pr.count)] = &poly;
     pr.margins[static_cast<std::size_t>(pr.count)] = config_.self_clearance;
     ++pr.count;

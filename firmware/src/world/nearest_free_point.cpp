@@ -17,52 +17,30 @@ void add_piece(FreePointWorkspace& ws, const Piece& piece) noexcept {
 }
 
 void add_sector_pieces(const Sector& s, FreePointWorkspace& ws) noexcept {
-  Piece arc{};
-  arc.arc = true;
-  arc.a = s.centre;
-  arc.owner = 0;
   const bool full = s.half >= kPi;
-  arc.start = full ? 0.0 : s.mid - s.half;
-  arc.sweep = full ? 2.0 * kPi : 2.0 * s.half;
-  arc.radius = s.r_hi;
-  add_piece(ws, arc);
-  if (s.r_lo > 0.0) {
-    arc.radius = s.r_lo;
-    add_piece(ws, arc);
-  }
+  const ArcRange range = full ? ArcRange::kFull : (s.half <= 0.5 * kPi ? ArcRange::kUpToPi : ArcRange::kOverPi);
+  add_piece(ws, make_arc(s.centre, s.r_hi, s.from, s.to, range, 0));
+  if (s.r_lo > 0.0) add_piece(ws, make_arc(s.centre, s.r_lo, s.from, s.to, range, 0));
   if (!full) {
-    for (const double phi : {s.mid - s.half, s.mid + s.half}) {
-      Piece seg{};
-      seg.owner = 0;
-      seg.a = s.centre + s.r_lo * unit(phi);
-      seg.b = s.centre + s.r_hi * unit(phi);
-      add_piece(ws, seg);
-    }
+    add_piece(ws, make_segment(s.centre + s.r_lo * s.from, s.centre + s.r_hi * s.from, 0));
+    add_piece(ws, make_segment(s.centre + s.r_lo * s.to, s.centre + s.r_hi * s.to, 0));
   }
 }
 
-// Boundary of { q : dist(q, p) >= margin }: the edges pushed out by the margin and, at each vertex, the arc that
-// joins the two pushed edges (a point when margin = 0, then left out).
+// Boundary of { q : dist(q, p) >= margin }: the edges pushed out by the margin and, at each vertex, the arc (less
+// than half a turn: the polygon is convex) that joins the two pushed edges; with margin 0 the arcs are points.
 void add_polygon_pieces(const Polygon& p, double margin, int owner, FreePointWorkspace& ws) noexcept {
   const auto n = static_cast<std::size_t>(p.count);
   for (std::size_t k = 0; k < n; ++k) {
-    Piece seg{};
-    seg.owner = owner;
-    seg.a = p.v[k] + margin * p.n[k];
-    seg.b = p.v[(k + 1) % n] + margin * p.n[k];
-    add_piece(ws, seg);
-    if (margin > 0.0) {
-      const Vec2& before = p.n[(k + n - 1) % n];
-      Piece arc{};
-      arc.arc = true;
-      arc.owner = owner;
-      arc.a = p.v[k];
-      arc.radius = margin;
-      arc.start = angle_of(before);
-      arc.sweep = std::max(0.0, std::atan2(cross(before, p.n[k]), before.dot(p.n[k])));
-      add_piece(ws, arc);
-    }
+    add_piece(ws, make_segment(p.v[k] + margin * p.n[k], p.v[(k + 1) % n] + margin * p.n[k], owner));
+    if (margin > 0.0) add_piece(ws, make_arc(p.v[k], margin, p.n[(k + n - 1) % n], p.n[k], ArcRange::kUpToPi, owner));
   }
+}
+
+[[nodiscard]] bool boxes_overlap(const Piece& p, const Piece& q) noexcept {
+  constexpr double kSlack = 1e-9;  // [m] crossings at a box edge still count
+  return p.lo.coeff(0) <= q.hi.coeff(0) + kSlack && q.lo.coeff(0) <= p.hi.coeff(0) + kSlack &&
+         p.lo.coeff(1) <= q.hi.coeff(1) + kSlack && q.lo.coeff(1) <= p.hi.coeff(1) + kSlack;
 }
 
 }  // namespace
@@ -97,11 +75,38 @@ bool nearest_free_point(const FreePointProblem& pr, double slack, FreePointWorks
   };
   consider(pr.p0);
   if (found) return true;  // p0 is free: nothing is nearer
+  for (int i = 0; i < pr.count; ++i) {  // the whole sector inside one obstacle: nothing is free
+    if (inside(pr.sector, *pr.polygons[static_cast<std::size_t>(i)])) return false;
+  }
 
   ws.count = 0;
   add_sector_pieces(pr.sector, ws);
+  // Every free point is in the sector: nothing cheaper than the sector's own distance from p0, and no piece
+  // outside the sector's bounding box can carry a free point.
+  const int sector_pieces = ws.count;
+  double sector2 = contains(pr.sector, pr.p0, 0.0) ? 0.0 : 1e300;
+  Vec2 lo = ws.pieces[0].lo;
+  Vec2 hi = ws.pieces[0].hi;
+  for (int i = 0; i < sector_pieces; ++i) {
+    const Piece& piece = ws.pieces[static_cast<std::size_t>(i)];
+    sector2 = std::min(sector2, (closest_point(piece, pr.p0) - pr.p0).squaredNorm());
+    lo = lo.cwiseMin(piece.lo);
+    hi = hi.cwiseMax(piece.hi);
+  }
+  if (sector2 >= best2) return false;
+  Piece sector_box{};
+  sector_box.lo = lo;
+  sector_box.hi = hi;
   for (int i = 0; i < pr.count; ++i) {
+    const int first = ws.count;
     add_polygon_pieces(*pr.polygons[static_cast<std::size_t>(i)], pr.margins[static_cast<std::size_t>(i)], i + 1, ws);
+    int kept = first;
+    for (int k = first; k < ws.count; ++k) {
+      if (boxes_overlap(ws.pieces[static_cast<std::size_t>(k)], sector_box)) {
+        ws.pieces[static_cast<std::size_t>(kept++)] = ws.pieces[static_cast<std::size_t>(k)];
+      }
+    }
+    ws.count = kept;
   }
   // One active constraint: feet of p0 on each piece (for arcs also the far radial point and the ends, which can be
   // the nearest point of the piece's feasible part).
@@ -114,9 +119,9 @@ bool nearest_free_point(const FreePointProblem& pr, double slack, FreePointWorks
     if (piece.arc) {
       const Vec2 d = pr.p0 - piece.a;
       const double dn = d.norm();
-      if (dn > 0.0 && arc_contains_angle(piece, angle_of(-d), 0.0)) consider(piece.a - (piece.radius / dn) * d);
-      consider(piece.a + piece.radius * unit(piece.start));
-      consider(piece.a + piece.radius * unit(piece.start + piece.sweep));
+      if (dn > 0.0 && arc_contains(piece, -d, 0.0)) consider(piece.a - (piece.radius / dn) * d);
+      consider(piece.a + piece.radius * piece.from);
+      consider(piece.a + piece.radius * piece.to);
     } else {
       consider(piece.a);
       consider(piece.b);
@@ -129,7 +134,7 @@ bool nearest_free_point(const FreePointProblem& pr, double slack, FreePointWorks
     if (p.reach2 >= best2) continue;
     for (int j = i + 1; j < ws.count; ++j) {
       const Piece& q = ws.pieces[static_cast<std::size_t>(j)];
-      if (q.owner == p.owner || q.reach2 >= best2 || p.reach2 >= best2) continue;
+      if (q.owner == p.owner || q.reach2 >= best2 || p.reach2 >= best2 || !boxes_overlap(p, q)) continue;
       const int m = intersect(p, q, pts);
       for (int k = 0; k < m; ++k) consider(pts[static_cast<std::size_t>(k)]);
     }

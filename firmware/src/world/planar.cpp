@@ -25,8 +25,7 @@ int lowest(const std::array<Vec2, 4>& v) noexcept {
   return best;
 }
 
-void rectangle_corners(const Vec2& centre, double a, double b, double yaw, std::array<Vec2, 4>& c) noexcept {
-  const Vec2 u = unit(yaw);
+void rectangle_corners(const Vec2& centre, double a, double b, const Vec2& u, std::array<Vec2, 4>& c) noexcept {
   const Vec2 w(-u.coeff(1), u.coeff(0));
   c = {centre + a * u - b * w, centre + a * u + b * w, centre - a * u + b * w, centre - a * u - b * w};  // CCW
 }
@@ -38,7 +37,7 @@ void rectangle_corners(const Vec2& centre, double a, double b, double yaw, std::
   return (a + t * e - q).squaredNorm();
 }
 
-// Points of the circle (c, r) on the line a + t (b - a), t in [0, 1].
+// Points of the circle (c, r) on the segment a + t (b - a), t in [0, 1].
 int segment_circle(const Vec2& a, const Vec2& b, const Vec2& c, double r, std::array<Vec2, 2>& out) noexcept {
   const Vec2 e = b - a;
   const Vec2 f = a - c;
@@ -57,21 +56,26 @@ int segment_circle(const Vec2& a, const Vec2& b, const Vec2& c, double r, std::a
   return n;
 }
 
+// Largest n . u over the arc's unit directions u.
+[[nodiscard]] double arc_support(const Piece& arc, const Vec2& n) noexcept {
+  return arc_contains(arc, n, 0.0) ? 1.0 : std::max(n.dot(arc.from), n.dot(arc.to));
+}
+
 }  // namespace
 
-void make_rectangle(const Vec2& centre, double a, double b, double yaw, Polygon& out) noexcept {
+void make_rectangle(const Vec2& centre, double a, double b, const Vec2& axis, Polygon& out) noexcept {
   std::array<Vec2, 4> c;
-  rectangle_corners(centre, a, b, yaw, c);
+  rectangle_corners(centre, a, b, axis, c);
   out.count = 4;
   for (std::size_t i = 0; i < 4; ++i) out.v[i] = c[i];
   finish_normals(out);
 }
 
-void make_configuration_obstacle(const Obstacle& o, double a, double b, double yaw, Polygon& out) noexcept {
+void make_configuration_obstacle(const Obstacle& o, double a, double b, const Vec2& axis, Polygon& out) noexcept {
   const std::array<Vec2, 4> box{Vec2(o.x_min, o.y_min), Vec2(o.x_max, o.y_min), Vec2(o.x_max, o.y_max),
                                 Vec2(o.x_min, o.y_max)};
   std::array<Vec2, 4> rect;
-  rectangle_corners(Vec2::Zero(), a, b, yaw, rect);
+  rectangle_corners(Vec2::Zero(), a, b, axis, rect);
   // Minkowski sum of two convex polygons: walk both boundaries from their lowest vertices, always along the edge
   // that turns least; parallel edges (relative cross product below 1e-12) are taken together.
   const int i0 = lowest(box);
@@ -86,8 +90,7 @@ void make_configuration_obstacle(const Obstacle& o, double a, double b, double y
     const Vec2 ei = box[static_cast<std::size_t>((i0 + i + 1) % 4)] - pi;
     const Vec2 ej = rect[static_cast<std::size_t>((j0 + j + 1) % 4)] - qj;
     const double c = cross(ei, ej);
-    const double scale = ei.norm() * ej.norm();
-    const bool parallel = std::fabs(c) <= 1e-12 * scale;
+    const bool parallel = std::fabs(c) <= 1e-12 * ei.norm() * ej.norm();
     const bool next_i = i < 4 && (c > 0.0 || parallel || j >= 4);
     const bool next_j = j < 4 && (c < 0.0 || parallel || i >= 4);
     i += next_i ? 1 : 0;
@@ -117,10 +120,45 @@ double signed_distance(const Polygon& p, const Vec2& q) noexcept {
   return std::sqrt(d2);
 }
 
-bool arc_contains_angle(const Piece& arc, double angle, double slack) noexcept {
-  if (arc.sweep >= 2.0 * kPi) return true;
-  const double rel = positive_angle(angle - arc.start);
-  return rel <= arc.sweep + slack || rel >= 2.0 * kPi - slack;
+Piece make_segment(const Vec2& a, const Vec2& b, int owner) noexcept {
+  Piece p{};
+  p.a = a;
+  p.b = b;
+  p.lo = a.cwiseMin(b);
+  p.hi = a.cwiseMax(b);
+  p.owner = owner;
+  return p;
+}
+
+Piece make_arc(const Vec2& centre, double radius, const Vec2& from, const Vec2& to, ArcRange range,
+               int owner) noexcept {
+  Piece p{};
+  p.arc = true;
+  p.a = centre;
+  p.radius = radius;
+  p.from = from;
+  p.to = to;
+  p.range = range;
+  p.owner = owner;
+  // Bounding box: the end points and every axis direction the arc passes.
+  const Vec2 s = centre + radius * from;
+  const Vec2 e = centre + radius * to;
+  p.lo = s.cwiseMin(e);
+  p.hi = s.cwiseMax(e);
+  for (const Vec2& axis : {Vec2(1.0, 0.0), Vec2(-1.0, 0.0), Vec2(0.0, 1.0), Vec2(0.0, -1.0)}) {
+    if (arc_contains(p, axis, 0.0)) {
+      p.lo = p.lo.cwiseMin(centre + radius * axis);
+      p.hi = p.hi.cwiseMax(centre + radius * axis);
+    }
+  }
+  return p;
+}
+
+bool arc_contains(const Piece& arc, const Vec2& d, double slack) noexcept {
+  if (arc.range == ArcRange::kFull) return true;
+  const double eps = slack * d.norm();
+  if (arc.range == ArcRange::kUpToPi) return cross(arc.from, d) >= -eps && cross(d, arc.to) >= -eps;
+  return !(cross(arc.to, d) > eps && cross(d, arc.from) > eps);  // not strictly inside the (< pi) complement
 }
 
 Vec2 closest_point(const Piece& piece, const Vec2& q) noexcept {
@@ -132,9 +170,9 @@ Vec2 closest_point(const Piece& piece, const Vec2& q) noexcept {
   }
   const Vec2 d = q - piece.a;
   const double dn = d.norm();
-  if (dn > 0.0 && arc_contains_angle(piece, angle_of(d), 0.0)) return piece.a + (piece.radius / dn) * d;
-  const Vec2 s = piece.a + piece.radius * unit(piece.start);
-  const Vec2 e = piece.a + piece.radius * unit(piece.start + piece.sweep);
+  if (dn > 0.0 && arc_contains(piece, d, 0.0)) return piece.a + (piece.radius / dn) * d;
+  const Vec2 s = piece.a + piece.radius * piece.from;
+  const Vec2 e = piece.a + piece.radius * piece.to;
   return (s - q).squaredNorm() <= (e - q).squaredNorm() ? s : e;
 }
 
@@ -160,7 +198,7 @@ int intersect(const Piece& p, const Piece& q, std::array<Vec2, 2>& out) noexcept
     int n = 0;
     for (int k = 0; k < m; ++k) {
       const Vec2& x = pts[static_cast<std::size_t>(k)];
-      if (arc_contains_angle(arc, angle_of(x - arc.a), kSlack)) out[static_cast<std::size_t>(n++)] = x;
+      if (arc_contains(arc, x - arc.a, kSlack)) out[static_cast<std::size_t>(n++)] = x;
     }
     return n;
   }
@@ -175,9 +213,7 @@ int intersect(const Piece& p, const Piece& q, std::array<Vec2, 2>& out) noexcept
   int n = 0;
   for (const double sgn : {1.0, -1.0}) {
     const Vec2 x = base + sgn * h * perp;
-    if (arc_contains_angle(p, angle_of(x - p.a), kSlack) && arc_contains_angle(q, angle_of(x - q.a), kSlack)) {
-      out[static_cast<std::size_t>(n++)] = x;
-    }
+    if (arc_contains(p, x - p.a, kSlack) && arc_contains(q, x - q.a, kSlack)) out[static_cast<std::size_t>(n++)] = x;
     if (h == 0.0) break;
   }
   return n;
@@ -189,7 +225,29 @@ bool contains(const Sector& s, const Vec2& q, double slack) noexcept {
   if (rho > s.r_hi + slack || rho < s.r_lo - slack) return false;
   if (s.half >= kPi) return true;
   if (rho <= slack) return s.r_lo <= slack;
-  return std::fabs(std::remainder(angle_of(d) - s.mid, 2.0 * kPi)) <= s.half + slack / rho;
+  Piece range{};
+  range.arc = true;
+  range.from = s.from;
+  range.to = s.to;
+  range.range = s.half <= 0.5 * kPi ? ArcRange::kUpToPi : ArcRange::kOverPi;
+  return arc_contains(range, d, slack / rho);
+}
+
+bool inside(const Sector& s, const Polygon& p) noexcept {
+  Piece range{};
+  range.arc = true;
+  range.from = s.from;
+  range.to = s.to;
+  range.range = s.half >= kPi ? ArcRange::kFull : (s.half <= 0.5 * kPi ? ArcRange::kUpToPi : ArcRange::kOverPi);
+  for (int i = 0; i < p.count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double base = p.n[k].dot(s.centre) - p.offset[k];
+    const double support = arc_support(range, p.n[k]);
+    if (base + s.r_hi * support > 0.0) return false;  // the outer arc leaves the edge's half-plane
+    const double inner = s.r_lo > 0.0 ? base + s.r_lo * support : base;
+    if (inner > 0.0) return false;
+  }
+  return true;
 }
 
 }  // namespace wbl::world::planar

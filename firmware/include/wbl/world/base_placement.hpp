@@ -122,6 +122,8 @@ class BasePlacement {
   BasePlacementConfig config_{};
   bool configured_ = false;
   bool self_constraint_ = false;  ///< the own footprint can cover a target inside the reach shell
+  double cone_cos_ = 0.0;         ///< cos, sin of reach.cone
+  double cone_sin_ = 1.0;
   // Per-call scratch.
   double rho_lo_ = 0.0;  ///< [m] sector radii: link7 from the shoulder's vertical axis
   double rho_hi_ = 0.0;
