@@ -1,5 +1,6 @@
 #include "wbl/control/collision_rows.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "wbl/world/distance.hpp"
@@ -81,8 +82,13 @@ Status CollisionRowBuilder::build(const BaseVec& base_pose, const kinematics::Ar
 
   // Base footprint: the nearest distinct vertex pairs per obstacle (one separating-axis row when overlapping).
   const VelocityDamper& bd = config_.base;
+  const double half_diagonal = 0.5 * std::hypot(config_.footprint.length, config_.footprint.width);
   for (int o = 0; o < map.count; ++o) {
     const world::Obstacle& box = map.boxes[static_cast<std::size_t>(o)];
+    // Cull: the footprint lies within half its diagonal of the base origin.
+    const double gx = std::max({box.x_min - base_pose.coeff(0), 0.0, base_pose.coeff(0) - box.x_max});
+    const double gy = std::max({box.y_min - base_pose.coeff(1), 0.0, base_pose.coeff(1) - box.y_max});
+    if (gx * gx + gy * gy >= (bd.influence + half_diagonal) * (bd.influence + half_diagonal)) continue;
     std::array<world::FootprintDistance, world::kFootprintVertexPairs> pairs;
     if (world::footprint_vertex_distances(config_.footprint, base_pose, box, pairs) == 0) {
       const world::FootprintDistance sat = world::footprint_distance(config_.footprint, base_pose, box);
