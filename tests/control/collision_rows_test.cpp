@@ -13,8 +13,11 @@
 
 #include "alloc_guard.hpp"
 #include "wbl/control/collision_rows.hpp"
+#include "wbl/control/controller.hpp"
+#include "wbl/kinematics/mobile_base.hpp"
 #include "wbl/kinematics/panda.hpp"
 #include "wbl/kinematics/whole_body.hpp"
+#include "wbl/world/base_placement.hpp"
 #include "wbl/world/distance.hpp"
 
 namespace {
@@ -40,7 +43,9 @@ constexpr std::array<int, wbl::control::kCollisionPointCount> kFrame{3, 4, 6, 7,
 
 ArmVec random_arm(std::mt19937_64& rng) {
   ArmVec q;
-  for (int i = 0; i < wbl::kArmDof; ++i) q[i] = std::uniform_real_distribution<double>(panda::kQMin[i], panda::kQMax[i])(rng);
+  for (int i = 0; i < wbl::kArmDof; ++i) {
+    q[i] = std::uniform_real_distribution<double>(panda::kQMin[i], panda::kQMax[i])(rng);
+  }
   return q;
 }
 
@@ -57,7 +62,9 @@ double row_distance(const CollisionRowsConfig& c, const ObstacleMap& map, const 
                     const JointVec& q) {
   const Obstacle& box = map.boxes[static_cast<std::size_t>(info.obstacle)];
   if (info.body == CollisionBody::kBase) {
-    if (info.feature == world::kFootprintVertexPairs) return world::footprint_distance(c.footprint, q.head<3>(), box).distance;
+    if (info.feature == world::kFootprintVertexPairs) {
+      return world::footprint_distance(c.footprint, q.head<3>(), box).distance;
+    }
     std::array<world::FootprintDistance, world::kFootprintVertexPairs> pairs;
     if (world::footprint_vertex_distances(c.footprint, q.head<3>(), box, pairs) == 0) return NAN;
     return pairs[static_cast<std::size_t>(info.feature)].distance;
@@ -82,6 +89,15 @@ JointVec random_state_near_table(std::mt19937_64& rng) {
   JointVec q;
   q << 2.55 + 0.6 * u(rng), -0.6 + 2.4 * u(rng), -M_PI + 2 * M_PI * u(rng), random_arm(rng);
   return q;
+}
+
+// The world geometry's defaults are the controller's: the hand orientation base placement assumes, the footprint.
+TEST(CollisionRows, WorldDefaultsAgreeWithTheController) {
+  EXPECT_EQ(world::BasePlacementConfig::ready_hand_rotation(), wbl::control::ControllerConfig::default_ee_rotation());
+  EXPECT_EQ(CollisionRowsConfig{}.footprint.length, kin::mobile_base::kLength);
+  EXPECT_EQ(CollisionRowsConfig{}.footprint.width, kin::mobile_base::kWidth);
+  EXPECT_EQ(CollisionRowsConfig{}.mount.x, wbl::control::ControllerConfig{}.mount.x);
+  EXPECT_EQ(CollisionRowsConfig{}.mount.z, wbl::control::ControllerConfig{}.mount.z);
 }
 
 TEST(CollisionRows, EachRowIsMinusItsDistanceRateAndTheRightHandSideIsTheDamper) {
@@ -149,12 +165,13 @@ TEST(CollisionRows, KeepsTheMostUrgentRowsInOrderAndCountsTheRest) {
   // Brute force: every (body, obstacle) within influence, key d - d_s.
   std::vector<double> keys;
   for (int o = 0; o < map.count; ++o) {
-    const double d = world::footprint_distance(c.footprint, q.head<3>(), map.boxes[static_cast<std::size_t>(o)]).distance;
+    const Obstacle& box = map.boxes[static_cast<std::size_t>(o)];
+    const double d = world::footprint_distance(c.footprint, q.head<3>(), box).distance;
     if (d < c.base.influence) keys.push_back(d - c.base.security);
     for (int p = 0; p < wbl::control::kCollisionPointCount; ++p) {
-      const double dp = world::point_distance(arm_point(c, q, kFrame[static_cast<std::size_t>(p)]),
-                                              map.boxes[static_cast<std::size_t>(o)]).distance;
-      if (dp < c.points[static_cast<std::size_t>(p)].influence) keys.push_back(dp - c.points[static_cast<std::size_t>(p)].security);
+      const auto& dm = c.points[static_cast<std::size_t>(p)];
+      const double dp = world::point_distance(arm_point(c, q, kFrame[static_cast<std::size_t>(p)]), box).distance;
+      if (dp < dm.influence) keys.push_back(dp - dm.security);
     }
   }
   std::sort(keys.begin(), keys.end());

@@ -114,7 +114,8 @@ TEST(FootprintDistance, MatchesTheSupportFunctionOracleApartAndPenetrating) {
     const OracleAnswer want = oracle_distance(kc);
     const double err = std::fabs(d.distance - static_cast<double>(want.distance));
     max_err = std::max(max_err, err);
-    ASSERT_LT(err, 1e-9) << "case " << k << " distance " << d.distance << " oracle " << static_cast<double>(want.distance);
+    ASSERT_LT(err, 1e-9) << "case " << k << " distance " << d.distance << " oracle "
+                         << static_cast<double>(want.distance);
     (d.distance > 0 ? apart : overlapping)++;
     // Witnesses: on_robot - on_obstacle = distance * normal; on_obstacle on the box boundary; on_robot on the
     // footprint's boundary when apart, inside the box when penetrating.

@@ -56,8 +56,9 @@ inline bool oracle_feasible(const world::BasePlacementConfig& c, const world::Ob
   if (!oracle_target_ok(c, map, target)) return false;
   const OracleGeometry g = oracle_geometry(c, pose, target);
   const world::ArmReach& a = c.reach;
-  if (g.rise < -a.drop_max - slack || g.wrist_distance > a.wrist_max + slack || g.wrist_distance < a.wrist_min - slack ||
-      g.horizontal < a.horizontal_min - slack || std::fabs(g.bearing) > a.cone + slack) {
+  if (g.rise < -a.drop_max - slack || g.wrist_distance > a.wrist_max + slack ||
+      g.wrist_distance < a.wrist_min - slack || g.horizontal < a.horizontal_min - slack ||
+      std::fabs(g.bearing) > a.cone + slack) {
     return false;
   }
   // Target over the robot's own footprint: its footprint coordinates against the rectangle grown by the clearance.

@@ -81,8 +81,11 @@ struct CollisionRowInfo {
 
 /// Rows C dq <= d, the first `count` valid, most urgent first.
 struct CollisionRows {
-  Eigen::Matrix<double, kHqpMaxInequalityRows, kDof> c = Eigen::Matrix<double, kHqpMaxInequalityRows, kDof>::Zero();
-  Eigen::Matrix<double, kHqpMaxInequalityRows, 1> d = Eigen::Matrix<double, kHqpMaxInequalityRows, 1>::Zero();  ///< [m/s]
+  using RowMatrix = Eigen::Matrix<double, kHqpMaxInequalityRows, kDof>;
+  using RowVector = Eigen::Matrix<double, kHqpMaxInequalityRows, 1>;
+  /// [-] on the linear rates, [m/rad] on the angular ones: C dq is a distance rate [m/s]
+  RowMatrix c = RowMatrix::Zero();
+  RowVector d = RowVector::Zero();  ///< [m/s]
   std::array<CollisionRowInfo, kHqpMaxInequalityRows> info{};
   int count = 0;
   int dropped = 0;  ///< rows within their influence distance that did not fit (the least urgent)

@@ -16,6 +16,11 @@
 /// best pose found (so a preference that is already feasible costs one planar test), and the best grid yaw is then
 /// refined by halving steps. Work is bounded by max_yaw_steps and refine_steps; no allocation.
 ///
+/// Cost (callgrind, x86-64 release build, defaults): a feasible preference 12 k instructions; the paper's grasp
+/// (moved 3 mm) 0.14 M; a preference inside the paper's table (moved 0.66 m) 1.4 M; a refusal deep in a table
+/// 1.1 M; 200 random scenes (preferences 0.2-1.2 m from the target, any yaw) median 0.6 M, 90th percentile 3.3 M,
+/// max 9.5 M. Once per target change, where the tick has the room (not every tick).
+///
 /// A pose on a constraint's boundary is returned as such; feasible() accepts it (kGeometryTolerance).
 #include <array>
 #include <cstdint>
@@ -90,7 +95,7 @@ struct PlacementResult {
   int planar_solves = 0;      ///< fixed-yaw subproblems solved (place)
 };
 
-/// Placement of the base for one target at a time. Holds its configuration and scratch (about 30 kB): give it
+/// Placement of the base for one target at a time. Holds its configuration and scratch (about 50 kB): give it
 /// static storage on small targets. Not thread-safe.
 class BasePlacement {
  public:
