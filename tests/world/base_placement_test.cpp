@@ -30,6 +30,13 @@ namespace world = wbl::world;
 namespace test = wbl::test;
 
 constexpr std::uint64_t kSeed = 0x5EED'0B57'0100ULL;
+#if defined(WBL_TEST_EMULATED)  // under qemu: fewer brute-force scenes
+constexpr int kOracleScenes = 12;
+constexpr int kRefusedTargets = 5;
+#else
+constexpr int kOracleScenes = 40;
+constexpr int kRefusedTargets = 15;
+#endif
 
 // Objects are large (the planar workspace): static storage, as on the target.
 BasePlacement g_placement;
@@ -202,7 +209,7 @@ TEST(BasePlacementPlace, IsTheNearestFeasiblePoseOfABruteForceGridSearch) {
   std::mt19937_64 rng(kSeed);
   BasePlacement& p = configured();
   const BasePlacementConfig& c = p.config();
-  constexpr int kCases = 40;
+  constexpr int kCases = kOracleScenes;
   int placed = 0, refused = 0, moved = 0, oracle_missed = 0;
   std::vector<double> gaps;
   for (int k = 0; k < kCases; ++k) {
@@ -239,7 +246,7 @@ TEST(BasePlacementPlace, IsTheNearestFeasiblePoseOfABruteForceGridSearch) {
               "max %.2e; grid found nothing for %d placed\n", kCases, placed, moved, refused, gaps.front(),
               gaps[gaps.size() / 2], gaps.back(), oracle_missed);
   EXPECT_GT(moved, kCases / 4);
-  EXPECT_GT(refused, 2);
+  EXPECT_GT(refused, kCases / 20);
 }
 
 // Random (pose, target) pairs inside the default shell: targets drawn in the shell's own coordinates around random
@@ -327,7 +334,7 @@ TEST(BasePlacementReach, RefusedTargetsAreReachedFromNoClearPose) {
   BasePlacement& p = configured(outer);
   int refused = 0, ik_runs = 0, scenes = 0;
   double nearest_wrist = 1e300;
-  while (refused < 15 && scenes < 400) {
+  while (refused < kRefusedTargets && scenes < 400) {
     ++scenes;
     // A 2 m square table and a target 0.55-0.90 m in from its west edge (straddling the reach from that edge), or
     // anywhere over a table of 0.8-2.4 m, or high up beside it.
@@ -377,8 +384,8 @@ TEST(BasePlacementReach, RefusedTargetsAreReachedFromNoClearPose) {
   std::printf("%d refused targets in %d scenes, %d IK runs from the nearest clear poses, none reached; nearest clear "
               "grid pose's wrist distance %.4f m (bound %.4f m)\n", refused, scenes, ik_runs,
               nearest_wrist, world::kWristReachBound);
-  EXPECT_GE(refused, 15);
-  EXPECT_GE(ik_runs, 30);
+  EXPECT_GE(refused, kRefusedTargets);
+  EXPECT_GE(ik_runs, 2 * kRefusedTargets);
 }
 
 TEST(BasePlacementPlace, DoesNotAllocate) {

@@ -23,6 +23,11 @@ using wbl::world::Vec2;
 namespace world = wbl::world;
 
 constexpr std::uint64_t kSeed = 0x5EED'0B57'0001ULL;
+#if defined(WBL_TEST_EMULATED)  // under qemu: fewer support-function oracle cases
+constexpr int kOracleCases = 200;
+#else
+constexpr int kOracleCases = 1000;
+#endif
 
 struct Corners {
   std::array<Vec2, 4> robot;
@@ -105,7 +110,7 @@ TEST(FootprintDistance, MatchesTheSupportFunctionOracleApartAndPenetrating) {
   std::uniform_real_distribution<double> side(0.2, 1.2);
   double max_err = 0.0, max_normal_err = 0.0, max_witness_err = 0.0;
   int apart = 0, overlapping = 0;
-  for (int k = 0; k < 1000; ++k) {
+  for (int k = 0; k < kOracleCases; ++k) {
     const Footprint f{side(rng), side(rng)};
     const Obstacle o = random_box(rng);
     const BaseVec pose = random_pose(rng, 2.5);
@@ -132,10 +137,10 @@ TEST(FootprintDistance, MatchesTheSupportFunctionOracleApartAndPenetrating) {
                                                       2 * want.distance));
     if (flat > 1e-10) max_normal_err = std::max(max_normal_err, (d.normal - n_oracle).norm());
   }
-  std::printf("1000 cases (%d apart, %d overlapping): max |distance error| %.2e m, max normal error %.2e, max "
-              "witness residual %.2e m\n", apart, overlapping, max_err, max_normal_err, max_witness_err);
-  EXPECT_GT(apart, 150);
-  EXPECT_GT(overlapping, 150);
+  std::printf("%d cases (%d apart, %d overlapping): max |distance error| %.2e m, max normal error %.2e, max "
+              "witness residual %.2e m\n", kOracleCases, apart, overlapping, max_err, max_normal_err, max_witness_err);
+  EXPECT_GT(apart, kOracleCases / 7);
+  EXPECT_GT(overlapping, kOracleCases / 7);
   EXPECT_LT(max_normal_err, 1e-5);
   EXPECT_LT(max_witness_err, 1e-12);
 }

@@ -86,7 +86,9 @@ struct BasePlacementConfig {
 };
 
 struct PlacementResult {
-  BaseVec pose = BaseVec::Zero();  ///< [m, m, rad] W: the placed pose (place) or the tested pose (feasible)
+  /// [m, m, rad] W: the placed pose (place; its yaw is the preference's plus an offset in [-pi, pi], not wrapped)
+  /// or the tested pose (feasible)
+  BaseVec pose = BaseVec::Zero();
   PlacementReason reason = PlacementReason::kNone;
   int obstacle = -1;          ///< map index behind kTargetInObstacle / kTargetBelowTableTop / kFootprintCollision
   double distance = 0.0;      ///< [m] metric distance of `pose` from the preference (place)
