@@ -23,10 +23,12 @@ using wbl::world::Vec2;
 namespace world = wbl::world;
 
 constexpr std::uint64_t kSeed = 0x5EED'0B57'0001ULL;
-#if defined(WBL_TEST_EMULATED)  // under qemu: fewer support-function oracle cases
+#if defined(WBL_TEST_EMULATED) || defined(__SANITIZE_ADDRESS__)  // qemu, sanitizers: fewer oracle cases
 constexpr int kOracleCases = 200;
+constexpr int kGradientCases = 4000;
 #else
 constexpr int kOracleCases = 1000;
+constexpr int kGradientCases = 20000;
 #endif
 
 struct Corners {
@@ -171,7 +173,7 @@ TEST(FootprintDistance, GradientMatchesFiniteDifferencesAndATiedPairAtKinks) {
   std::uniform_real_distribution<double> side(0.2, 1.2);
   double max_err = 0.0;
   int smooth = 0, kinks_apart = 0, kinks_overlapping = 0;
-  for (int k = 0; k < 20000; ++k) {
+  for (int k = 0; k < kGradientCases; ++k) {
     const Footprint f{side(rng), side(rng)};
     const Obstacle o = random_box(rng);
     BaseVec pose = random_pose(rng, 2.5);
@@ -208,9 +210,9 @@ TEST(FootprintDistance, GradientMatchesFiniteDifferencesAndATiedPairAtKinks) {
       EXPECT_LT(e, 1e-5) << "case " << k << " coordinate " << j;
     }
   }
-  std::printf("20000 cases x 3 coordinates: %d smooth, %d kinks apart, %d kinks overlapping; max gradient error "
-              "%.2e\n", smooth, kinks_apart, kinks_overlapping, max_err);
-  EXPECT_GT(kinks_apart, 100);  // the tie cases were exercised
+  std::printf("%d cases x 3 coordinates: %d smooth, %d kinks apart, %d kinks overlapping; max gradient error "
+              "%.2e\n", kGradientCases, smooth, kinks_apart, kinks_overlapping, max_err);
+  EXPECT_GT(kinks_apart, kGradientCases / 200);  // the tie cases were exercised
 }
 
 TEST(FootprintVertexDistances, MinimumIsTheFootprintDistanceAndEachPairHasItsOwnGradient) {
@@ -218,7 +220,7 @@ TEST(FootprintVertexDistances, MinimumIsTheFootprintDistanceAndEachPairHasItsOwn
   std::uniform_real_distribution<double> side(0.2, 1.2);
   double max_err = 0.0;
   int apart = 0;
-  for (int k = 0; k < 5000; ++k) {
+  for (int k = 0; k < kGradientCases / 4; ++k) {
     const Footprint f{side(rng), side(rng)};
     const Obstacle o = random_box(rng);
     const BaseVec pose = random_pose(rng, 3.0);
@@ -252,7 +254,7 @@ TEST(FootprintVertexDistances, MinimumIsTheFootprintDistanceAndEachPairHasItsOwn
     }
   }
   std::printf("%d separated cases x 8 pairs x 3 coordinates: max gradient error %.2e\n", apart, max_err);
-  EXPECT_GT(apart, 2000);
+  EXPECT_GT(apart, kGradientCases / 10);
 }
 
 // Oracle for points: the box's top and four sides as 3-D rectangles (the floor is no way out).
