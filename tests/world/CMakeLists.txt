@@ -11,3 +11,7 @@ if(TARGET wbl::learning)
   target_include_directories(world_model_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/learning)
   target_compile_definitions(world_model_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# Callgrind probe for the instruction counts quoted in world/base_placement.hpp (a program, not a test).
+add_executable(world_cost_probe world_cost_probe.cpp)
+target_link_libraries(world_cost_probe PRIVATE wbl::fw_control wbl::fw_world wbl::build_options)
