@@ -15,3 +15,4 @@ endif()
 # Callgrind probe for the instruction counts quoted in world/base_placement.hpp (a program, not a test).
 add_executable(world_cost_probe world_cost_probe.cpp)
 target_link_libraries(world_cost_probe PRIVATE wbl::fw_control wbl::fw_world wbl::build_options)
+target_include_directories(world_cost_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -31,53 +31,19 @@
 
 #include "wbl/control/collision_rows.hpp"
 #include "wbl/kinematics/panda.hpp"
+#include "random_scenes.hpp"
 #include "wbl/world/base_placement.hpp"
 
 using namespace wbl;
 using namespace wbl::world;
+using wbl::test::random_map;
+using wbl::test::random_preference;
+using wbl::test::random_target;
 
 namespace {
 
 BasePlacement g_p;
 control::CollisionRowBuilder g_b;
-
-void add(ObstacleMap& m, const Obstacle& o) { m.boxes[static_cast<std::size_t>(m.count++)] = o; }
-ObstacleMap random_map(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  ObstacleMap m{};
-  constexpr double kR = 3.0, kT = 0.2, kH = 2.5;
-  add(m, {-kR - kT, kR + kT, -kR - kT, -kR, kH, ObstacleKind::kWall});
-  add(m, {-kR - kT, kR + kT, kR, kR + kT, kH, ObstacleKind::kWall});
-  add(m, {-kR - kT, -kR, -kR, kR, kH, ObstacleKind::kWall});
-  add(m, {kR, kR + kT, -kR, kR, kH, ObstacleKind::kWall});
-  const int tables = 1 + static_cast<int>(3 * u(rng)) % 3;
-  for (int i = 0; i < tables; ++i) {
-    const double cx = -1.5 + 3 * u(rng), cy = -1.5 + 3 * u(rng), hx = 0.25 + 0.6 * u(rng), hy = 0.25 + 0.8 * u(rng);
-    add(m, {cx - hx, cx + hx, cy - hy, cy + hy, 0.6 + 0.4 * u(rng), ObstacleKind::kTable});
-  }
-  const int pillars = static_cast<int>(3 * u(rng)) % 3;
-  for (int i = 0; i < pillars; ++i) {
-    const double cx = -2 + 4 * u(rng), cy = -2 + 4 * u(rng), h = 0.1 + 0.1 * u(rng);
-    add(m, {cx - h, cx + h, cy - h, cy + h, kH, ObstacleKind::kWall});
-  }
-  return m;
-}
-Vec3 random_target(std::mt19937_64& rng, const ObstacleMap& m) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  if (u(rng) < 0.7) {
-    const Obstacle& t = m.boxes[4];
-    return Vec3(t.x_min - 0.3 + (t.x_max - t.x_min + 0.6) * u(rng), t.y_min - 0.3 + (t.y_max - t.y_min + 0.6) * u(rng),
-                t.top_z + 0.05 + 0.35 * u(rng));
-  }
-  return Vec3(-2.2 + 4.4 * u(rng), -2.2 + 4.4 * u(rng), 0.3 + 1.2 * u(rng));
-}
-BaseVec random_preference(std::mt19937_64& rng, const Vec3& target) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::normal_distribution<double> n(0.0, 0.5);
-  const double a = 2 * M_PI * u(rng), r = 0.2 + u(rng);
-  const double yaw = u(rng) < 0.8 ? a + M_PI + n(rng) : 2 * M_PI * u(rng);
-  return BaseVec(target.x() + r * std::cos(a), target.y() + r * std::sin(a), yaw);
-}
 
 }  // namespace
 
