@@ -26,6 +26,9 @@ void EmulatorConfig::apply_scenario(const sim::Scenario& s) {
   sim.base_start = s.base_start;
   sim.object_start = s.object_start;
   sim.arm_lag_s = s.arm_lag;
+  sim.arm_model = s.dynamic_arm ? sim::ArmModel::kDynamic : sim::ArmModel::kKinematic;
+  if (s.payload >= 0.0) sim.arm_dynamics.payload.mass = s.payload;
+  if (s.obstacles_given) sim.obstacles = s.obstacles;  // the scenario's world (else the paper's lab)
   has_place = s.has_place;
   place = s.place;
   place_via = s.place_via;

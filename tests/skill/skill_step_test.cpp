@@ -1,0 +1,138 @@
+// The skill step on the synthetic task (a kinematic plant, no simulator): init names what failed, a step before
+// start is the safe command, a run with target moves allocates nothing and keeps every tick's command sendable, a
+// refused target leaves the reference exactly as it was.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "alloc_guard.hpp"
+#include "wbl/rt/synthetic_task.hpp"
+#include "wbl/skill/skill.hpp"
+
+namespace wbl::skill {
+namespace {
+
+namespace syn = rt::synthetic;
+
+struct Fixture : ::testing::Test {
+  static model::ModelImage& image() {
+    static auto m = [] {
+      auto p = std::make_unique<model::ModelImage>();
+      syn::make_model_image(*p);
+      return p;
+    }();
+    return *m;
+  }
+  std::unique_ptr<kmp::Tkmp> tkmp = std::make_unique<kmp::Tkmp>();
+  std::unique_ptr<kmp::Mkmp> mkmp = std::make_unique<kmp::Mkmp>();
+  std::unique_ptr<Skill> skill = std::make_unique<Skill>();
+  syn::Plant plant;
+
+  SkillInput input(bool with_target = false, const hal::TargetObservation& obs = {}) const {
+    SkillInput in;
+    in.now = plant.now_us;
+    in.base = plant.base_state;
+    in.arm = plant.arm_state;
+    in.have_target = with_target;
+    in.target = obs;
+    return in;
+  }
+  static hal::TargetObservation reach(const Vec3& p, std::uint32_t seq, double via_s) {
+    hal::TargetObservation o{};
+    o.x = p.x();
+    o.y = p.y();
+    o.z = p.z();
+    o.valid = 1;
+    o.sequence = seq;
+    o.intent = static_cast<std::uint8_t>(hal::TargetIntent::kReach);
+    o.via_time = static_cast<hal::TimeUs>(via_s * 1e6);
+    return o;
+  }
+};
+
+TEST_F(Fixture, InitNamesTheStageAndTheFieldThatFailed) {
+  SkillConfig bad = syn::skill_config();
+  bad.time_rate = 7.0;
+  InitError e;
+  EXPECT_EQ(skill->init(bad, image(), *tkmp, *mkmp, &e), Status::kInvalidConfig);
+  EXPECT_EQ(e.stage, InitStage::kConfig);
+  EXPECT_STREQ(e.config.field, "time_rate");
+  EXPECT_FALSE(skill->ready());
+  auto broken = std::make_unique<model::ModelImage>(image());
+  broken->tkmp.count = 0;
+  EXPECT_NE(skill->init(syn::skill_config(), *broken, *tkmp, *mkmp, &e), Status::kOk);
+  EXPECT_EQ(e.stage, InitStage::kTkmp);
+}
+
+TEST_F(Fixture, AStepBeforeStartIsTheSafeCommand) {
+  ASSERT_EQ(skill->init(syn::skill_config(), image(), *tkmp, *mkmp), Status::kOk);
+  SkillOutput out;
+  EXPECT_EQ(skill->control(input(), out), Status::kNotInitialized);
+  EXPECT_TRUE(out.faults.not_started);
+  EXPECT_EQ(out.base.stop, 1);
+  EXPECT_EQ(out.arm.hold, 1);
+  SkillInput invalid = input();
+  invalid.arm.valid = 0;
+  EXPECT_EQ(skill->start(invalid), Status::kInvalidArgument);
+}
+
+TEST_F(Fixture, ARunWithMovedTargetsAllocatesNothingAndEveryCommandIsSendable) {
+  ASSERT_EQ(skill->init(syn::skill_config(), image(), *tkmp, *mkmp), Status::kOk);
+  ASSERT_EQ(skill->start(input()), Status::kOk);
+  SkillOutput out;
+  wbl::test::AllocGuard guard;
+  std::uint32_t seq = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const bool move = k == 500 || k == 2000;
+    const auto obs = reach(Vec3(2.2 + 1e-4 * k, 0.9, 0.85), ++seq, 10.0 + k * 1e-3);
+    const SkillInput in = input(move, obs);
+    (void)skill->step(in, out);
+    ASSERT_TRUE(out.base.stop == 1 || (std::isfinite(out.base.vx) && std::isfinite(out.base.wz))) << k;
+    for (double v : out.arm.q) ASSERT_TRUE(std::isfinite(v)) << k;
+    plant.base_cmd = out.base;
+    plant.arm_cmd = out.arm;
+    ++plant.arm_writes;
+    plant.step(1e-3);
+  }
+  guard.disarm();
+  EXPECT_EQ(guard.heap_calls(), 0u);
+  EXPECT_EQ(guard.eigen_violations(), 0u);
+  EXPECT_EQ(skill->counters().updates, 2u);
+  EXPECT_EQ(skill->counters().safe_stop_ticks, 0u);
+  EXPECT_EQ(skill->counters().ticks, 4000u);
+}
+
+TEST_F(Fixture, ARefusedTargetLeavesTheReferenceExactlyAsItWas) {
+  ASSERT_EQ(skill->init(syn::skill_config(), image(), *tkmp, *mkmp), Status::kOk);
+  ASSERT_EQ(skill->start(input()), Status::kOk);
+  SkillOutput out;
+  (void)skill->step(input(), out);
+  ReferenceSample before, after;
+  ASSERT_EQ(skill->reference().sample(12.0, before), Status::kOk);
+  (void)skill->step(input(true, reach(Vec3(2.2, 0.9, 0.85), 1, 500.0)), out);  // via far past the span
+  EXPECT_TRUE(out.goal_event);
+  EXPECT_TRUE(out.faults.target_refused);
+  EXPECT_EQ(out.event.refusal, GoalRefusal::kViaOutsideSpan);
+  ASSERT_EQ(skill->reference().sample(12.0, after), Status::kOk);
+  EXPECT_EQ(before.ee_position, after.ee_position);
+  EXPECT_EQ(before.base_pose, after.base_pose);
+  EXPECT_EQ(skill->counters().refused, 1u);
+}
+
+TEST_F(Fixture, TheReferenceTimeAdvancesAtTheRateAndWithSkippedPeriods) {
+  SkillConfig c = syn::skill_config();
+  c.time_rate = 0.5;
+  ASSERT_EQ(skill->init(c, image(), *tkmp, *mkmp), Status::kOk);
+  ASSERT_EQ(skill->start(input()), Status::kOk);
+  SkillOutput out;
+  for (int k = 0; k < 10; ++k) (void)skill->step(input(), out);
+  EXPECT_NEAR(out.tau, 0.5 * 9e-3, 1e-15) << "the 10th tick samples 9 periods after the start";
+  SkillInput late = input();
+  late.missed_periods = 4;
+  (void)skill->step(late, out);
+  EXPECT_NEAR(out.tau, 0.5 * 14e-3, 1e-15);
+  EXPECT_EQ(out.time_rate, 0.5);
+}
+
+}  // namespace
+}  // namespace wbl::skill
