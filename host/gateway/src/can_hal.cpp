@@ -85,21 +85,6 @@ bool wait_for_state(CanHal& h, double wait_s) {
   return false;
 }
 
-Pacer::Pacer(std::uint32_t period_us) noexcept
-    : period_ns_(static_cast<std::int64_t>(period_us) * 1000), next_ns_(mono_ns()) {}
-
-void Pacer::wait() noexcept {
-  next_ns_ += period_ns_;
-  const std::int64_t now = mono_ns();
-  if (now > next_ns_) {
-    ++overruns_;
-    next_ns_ += ((now - next_ns_) / period_ns_ + 1) * period_ns_;  // skip missed slots, never burst
-  }
-  struct timespec ts {static_cast<time_t>(next_ns_ / 1'000'000'000), static_cast<long>(next_ns_ % 1'000'000'000)};
-  while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
-  }
-}
-
 std::string describe(const sc::GatewayClient& c, const sc::CanTransport& s) {
   const auto& cs = c.stats();
   const auto& ls = c.monitor().stats();

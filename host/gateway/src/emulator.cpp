@@ -1,5 +1,8 @@
 #include "wbl/gateway/emulator.hpp"
 
+#include "wbl/rt/loop_runner.hpp"
+#include "wbl/rt/posix_rt.hpp"
+
 #include <time.h>
 
 #include <cmath>
@@ -14,11 +17,6 @@ std::int64_t mono_ns() {
   struct timespec ts {};
   ::clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-void sleep_until_ns(std::int64_t t) {
-  struct timespec ts {static_cast<time_t>(t / 1'000'000'000), static_cast<long>(t % 1'000'000'000)};
-  while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
-  }
 }
 }  // namespace
 
@@ -180,22 +178,37 @@ Status Emulator::run(const volatile std::sig_atomic_t* stop) {
     }
     return Status::kOk;
   }
-  // Real time: 1 kHz on CLOCK_MONOTONIC; late cycles are skipped, never burst.
-  const std::int64_t t0 = mono_ns();
-  std::int64_t next = t0;
-  while (!done()) {
-    sleep_until_ns(next);
-    const std::int64_t wall = mono_ns();
-    const hal::TimeUs now = static_cast<hal::TimeUs>((wall - t0) / 1000);
-    const std::uint64_t before = received_;
-    (void)drain(now);
-    if (received_ != before) last_rx_wall = wall;
-    step_plant(now);
-    send_states(now, false);
-    if (got_any_ && idle_ns > 0 && wall - last_rx_wall > idle_ns) break;
-    next += static_cast<std::int64_t>(step_us) * 1000;
-    if (next < wall) next += ((wall - next) / (static_cast<std::int64_t>(step_us) * 1000) + 1) * step_us * 1000;
-  }
+  // Real time: 1 kHz on the project's loop runner (absolute deadlines on CLOCK_MONOTONIC; late cycles are skipped,
+  // never burst): the same pacing as the controller's loop.
+  struct Body final : rt::TickBody {
+    Emulator* emu;
+    const volatile std::sig_atomic_t* stop;
+    std::int64_t idle_ns;
+    std::int64_t last_rx_wall;
+    rt::TickAction tick(const rt::TickInfo& info) noexcept override {
+      const auto now = static_cast<hal::TimeUs>(info.slot) * emu->cfg_.sim.step_us;
+      const std::uint64_t before = emu->received_;
+      (void)emu->drain(now);
+      if (emu->received_ != before) last_rx_wall = info.wake;
+      emu->step_plant(now);
+      emu->send_states(now, false);
+      const bool idle = emu->got_any_ && idle_ns > 0 && info.wake - last_rx_wall > idle_ns;
+      const bool end = emu->cfg_.duration_s > 0.0 && emu->sim_.time_s() >= emu->cfg_.duration_s - 1e-9;
+      return (stop != nullptr && *stop != 0) || idle || end ? rt::TickAction::kStop : rt::TickAction::kContinue;
+    }
+  } body;
+  body.emu = this;
+  body.stop = stop;
+  body.idle_ns = idle_ns;
+  rt::MonotonicClock clock;
+  rt::AbsoluteSleeper sleeper;
+  body.last_rx_wall = clock.now();
+  rt::LoopRunner loop;
+  rt::LoopConfig lc;
+  lc.schedule.period = static_cast<rt::Nanos>(step_us) * rt::kNanosPerMicro;
+  lc.schedule.watchdog_overruns = 0;  // the plant keeps stepping; the controller side supervises the link
+  if (!ok(loop.configure(lc))) return Status::kInvalidConfig;
+  (void)loop.run(clock, sleeper, body);
   return Status::kOk;
 }
 

@@ -34,17 +34,6 @@ struct CanHal {
 /// Waits up to wait_s of wall time until the client has both an arm and a base state.
 [[nodiscard]] bool wait_for_state(CanHal& h, double wait_s);
 
-/// Sleeps until the next 1 ms slot of a real-time loop (absolute CLOCK_MONOTONIC deadline; late slots are skipped).
-class Pacer {
- public:
-  explicit Pacer(std::uint32_t period_us) noexcept;
-  void wait() noexcept;
-  [[nodiscard]] std::uint64_t overruns() const noexcept { return overruns_; }
-
- private:
-  std::int64_t period_ns_, next_ns_;
-  std::uint64_t overruns_ = 0;
-};
 
 /// One line of link statistics for the end of a run.
 [[nodiscard]] std::string describe(const hal::socketcan::GatewayClient& c, const hal::socketcan::CanTransport& t);
