@@ -21,6 +21,14 @@ struct Policy : ::testing::Test {
     }();
     return *m;
   }
+  static world::BasePlacement& placement() {
+    static auto p = [] {
+      auto b = std::make_unique<world::BasePlacement>();
+      EXPECT_EQ(b->configure(world::BasePlacementConfig{}), Status::kOk);
+      return b;
+    }();
+    return *p;
+  }
   TaskKnowledge task() const {
     TaskKnowledge t;
     t.pick_position = Vec3(2.0, 0.5, 0.9);
@@ -61,7 +69,7 @@ TEST_F(Policy, APickIsAskedAtTheViaTimeWithTheContactVelocityScaledToReferenceTi
   GoalRefusal r;
   const double rate = 0.8;
   ASSERT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 0.9), hal::TargetIntent::kPick, 20.0), ctx(5.0, rate), cfg, task(),
-                      task().pick_position, mkmp(), g, &r),
+                      task().pick_position, mkmp(), placement(), g, &r),
             Status::kOk);
   EXPECT_TRUE(g.changed);
   EXPECT_TRUE(g.pick);
@@ -78,19 +86,19 @@ TEST_F(Policy, DefaultIntentPicksInAGraspingSkillAndReachesInAReachingSkillOrWhi
   SkillConfig grasping, reaching;
   reaching.grasp = false;
   PlannedGoal g;
-  ASSERT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 0.9)), ctx(1.0, 1.0), grasping, task(), task().pick_position, mkmp(), g,
+  ASSERT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 0.9)), ctx(1.0, 1.0), grasping, task(), task().pick_position, mkmp(), placement(), g,
                       nullptr),
             Status::kOk);
   EXPECT_TRUE(g.pick);
   EXPECT_NEAR(g.goal.t_via, task().tau_pick, 1e-12) << "the learned pick phase";
-  ASSERT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 0.9)), ctx(1.0, 1.0), reaching, task(), task().pick_position, mkmp(), g,
+  ASSERT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 0.9)), ctx(1.0, 1.0), reaching, task(), task().pick_position, mkmp(), placement(), g,
                       nullptr),
             Status::kOk);
   EXPECT_FALSE(g.pick);
   EXPECT_EQ(g.goal.velocity, kmp::GoalVelocity::kDontCare);
   GoalContext holding = ctx(1.0, 1.0);
   holding.holding = true;
-  ASSERT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 0.9)), holding, grasping, task(), task().pick_position, mkmp(), g, nullptr),
+  ASSERT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 0.9)), holding, grasping, task(), task().pick_position, mkmp(), placement(), g, nullptr),
             Status::kOk);
   EXPECT_FALSE(g.pick);
 }
@@ -99,10 +107,10 @@ TEST_F(Policy, ATargetTheReferenceAlreadyEncodesMakesNoUpdateUnlessATimeIsAsked)
   SkillConfig cfg;
   PlannedGoal g;
   const Vec3 near = task().pick_position + Vec3(0.003, 0.0, 0.0);
-  ASSERT_EQ(plan_goal(obs(near), ctx(1.0, 1.0), cfg, task(), task().pick_position, mkmp(), g, nullptr), Status::kOk);
+  ASSERT_EQ(plan_goal(obs(near), ctx(1.0, 1.0), cfg, task(), task().pick_position, mkmp(), placement(), g, nullptr), Status::kOk);
   EXPECT_FALSE(g.changed);
   ASSERT_EQ(plan_goal(obs(near, hal::TargetIntent::kDefault, 9.0), ctx(1.0, 1.0), cfg, task(), task().pick_position,
-                      mkmp(), g, nullptr),
+                      mkmp(), placement(), g, nullptr),
             Status::kOk);
   EXPECT_TRUE(g.changed);
 }
@@ -135,7 +143,7 @@ TEST_F(Policy, EveryRefusalIsNamedAndChangesNothing) {
     PlannedGoal g;
     g.goal.t_via = -42.0;
     GoalRefusal r = GoalRefusal::kNone;
-    EXPECT_EQ(plan_goal(c.o, ctx(c.t_now, 1.0), *c.cfg, task(), task().pick_position, mkmp(), g, &r), c.status)
+    EXPECT_EQ(plan_goal(c.o, ctx(c.t_now, 1.0), *c.cfg, task(), task().pick_position, mkmp(), placement(), g, &r), c.status)
         << to_string(c.refusal);
     EXPECT_EQ(r, c.refusal) << to_string(r);
     EXPECT_EQ(g.goal.t_via, -42.0) << "the output is untouched";
@@ -146,7 +154,7 @@ TEST_F(Policy, APlaceRequestIsGoalOneAtTheLearnedPlaceTimeWithAFreeVelocity) {
   SkillConfig cfg;
   PlannedGoal g;
   ASSERT_EQ(plan_goal(obs(Vec3(2.6, 0.9, 0.9), hal::TargetIntent::kDefault, 0.0, hal::TargetRole::kPlace),
-                      ctx(1.0, 1.0), cfg, task(), task().place_position, mkmp(), g, nullptr),
+                      ctx(1.0, 1.0), cfg, task(), task().place_position, mkmp(), placement(), g, nullptr),
             Status::kOk);
   EXPECT_EQ(g.goal.id, kPlaceGoalId);
   EXPECT_FALSE(g.pick);

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "wbl/world/demonstration_novelty.hpp"
+
 namespace wbl::skill {
 
 Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, const SkillConfig& config,
-                 const TaskKnowledge& task, const Vec3& encoded, const kmp::Mkmp& mkmp, PlannedGoal& out,
-                 GoalRefusal* refusal) noexcept {
+                 const TaskKnowledge& task, const Vec3& encoded, const kmp::Mkmp& mkmp,
+                 world::BasePlacement& placement, PlannedGoal& out, GoalRefusal* refusal) noexcept {
   auto refuse = [refusal](Status s, GoalRefusal r) noexcept {
     if (refusal != nullptr) *refusal = r;
     return s;
@@ -64,14 +66,26 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
     g.goal.ee_velocity = task.contact_velocity / ctx.time_rate;  // d p / d tau
   }
 
-  // Algorithm 1 step 2: the base pose for the new EE target.
+  // Algorithm 1 step 2: the base pose for the new EE target (the preference), then the nearest feasible pose.
   MkmpOutput base;
   kmp::QueryInfo info;
   const Status ms = mkmp.predict_mean(target, base, &info);
   if (ms != Status::kOk) return refuse(ms, GoalRefusal::kMkmpFailed);
-  g.goal.base_given = true;
-  g.goal.base_pose = base;
+  g.base_preference = base;
   g.outside_demos = info.outside_span;
+  (void)world::demonstration_novelty(mkmp, target, g.novelty);  // a status message only: 0 if it cannot say
+  world::PlacementResult placed;
+  const Status pst = placement.place(base, target, config.obstacles, placed);
+  if (pst != Status::kOk) {
+    if (refusal != nullptr) *refusal = GoalRefusal::kUnreachable;
+    out.placement = placed.reason;  // the caller reports why
+    out.base_preference = base;
+    out.novelty = g.novelty;
+    return pst;
+  }
+  g.goal.base_given = true;
+  g.goal.base_pose = placed.pose;
+  g.base_moved = placed.distance;
   out = g;
   return Status::kOk;
 }

@@ -65,6 +65,12 @@ Status Skill::init(const SkillConfig& config, const model::ModelImage& model, km
   cc.impedance_kp = config.impedance_kp;
   cc.impedance_kd = config.impedance_kd;
   if (const Status s = controller_.configure(cc); s != Status::kOk) return fail(InitStage::kController, s);
+  world::BasePlacementConfig pc;
+  pc.footprint = config.footprint;
+  pc.mount = config.mount;
+  pc.hand_rotation = cc.ee_rotation;
+  pc.clearance = config.base_clearance;
+  if (const Status s = placement_.configure(pc); s != Status::kOk) return fail(InitStage::kPlacement, s);
 
   config_ = config;
   tkmp_ = &tkmp;
@@ -206,13 +212,16 @@ void Skill::take_target(const SkillInput& in, SkillOutput& out) noexcept {
   ev.tau_anchor = ctx.tau_anchor;
   PlannedGoal plan;
   GoalRefusal refusal = GoalRefusal::kNone;
-  const Status ps = plan_goal(obs, ctx, config_, task_, place ? encoded_place_ : encoded_object_, *mkmp_, plan,
-                              &refusal);
+  const Status ps = plan_goal(obs, ctx, config_, task_, place ? encoded_place_ : encoded_object_, *mkmp_,
+                              placement_, plan, &refusal);
   ev.goal_id = plan.goal.id;
   ev.pick = plan.pick;
+  ev.novelty = plan.novelty;
+  ev.base_preference = plan.base_preference;
   if (ps != Status::kOk) {
     ev.status = ps;
     ev.refusal = refusal;
+    ev.placement = plan.placement;
     out.faults.target_refused = true;
     ++counters_.refused;
     return;
@@ -221,6 +230,7 @@ void Skill::take_target(const SkillInput& in, SkillOutput& out) noexcept {
   ev.tau_via = plan.goal.t_via;
   ev.velocity = plan.velocity;
   ev.base_pose = plan.goal.base_pose;
+  ev.base_moved = plan.base_moved;
   ev.outside_demos = plan.outside_demos;
   if (plan.changed) {
     ReferenceSample before{}, after{};

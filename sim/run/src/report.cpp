@@ -390,8 +390,11 @@ std::string summary_markdown(const Summary& s) {
         << (t.changed ? triple({t.base_goal[0], t.base_goal[1], t.base_goal[2]}) : std::string("(demonstrated)"))
         << " | " << (t.outside_demos ? "yes" : "no") << " | " << fmt("%.4f", t.min_distance) << " | "
         << fmt("%.2f", t.t_min) << " | "
-        << (t.required ? "yes" : (ok(t.status) ? "no (replaced at " + fmt("%.2f", t.t_replaced) + " s)"
-                                               : std::string("refused: ") + skill::to_string(t.refusal)))
+        << (t.required               ? std::string("yes")
+            : !ok(t.status)          ? std::string("refused: ") + skill::to_string(t.refusal)
+            : t.t_replaced >= 0.0 && t.t_replaced <= t.t_via ? "no (replaced at " + fmt("%.2f", t.t_replaced) + " s)"
+            : !t.changed             ? std::string("no (the demonstrated target)")
+                                     : std::string("no (due after the run)"))
         << " | " << (t.reached ? "yes" : (t.required ? "**no**" : "no")) << " |\n";
     }
     o << "\n";

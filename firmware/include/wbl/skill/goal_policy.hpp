@@ -14,7 +14,12 @@
 ///    outside the T-KMP span is refused (never clamped silently);
 ///  - pick velocity: the demonstrated contact velocity [m/s] in run time, given to the T-KMP as d p / d tau =
 ///    v / time_rate (the reference plays at time_rate, so the robot passes at v in run time);
-///  - base pose: the M-KMP pose for the target (Algorithm 1 step 2).
+///  - base pose: the M-KMP pose for the target (Algorithm 1 step 2) is the preference; the base goes to the nearest
+///    pose whose footprint clears every obstacle by SkillConfig::base_clearance and from which the target lies in
+///    the arm's reach shell, in front of the arm (wbl/world/base_placement.hpp). A target for which no such pose
+///    exists is refused before anything moves (kOutOfDomain, with the placement's reason);
+///  - how far the target lies outside the demonstrations (eq. 4's M-KMP variance, normalised: 0 on them, 1 where
+///    they carry no information) is reported with the goal.
 #include <cstdint>
 
 #include "wbl/hal/messages.hpp"
@@ -23,6 +28,7 @@
 #include "wbl/skill/skill_config.hpp"
 #include "wbl/status.hpp"
 #include "wbl/types.hpp"
+#include "wbl/world/base_placement.hpp"
 
 namespace wbl::skill {
 
@@ -51,6 +57,7 @@ enum class GoalRefusal : std::uint8_t {
   kViaInPast,        ///< the requested via time is not after the update's anchor
   kViaOutsideSpan,   ///< the via time maps outside the T-KMP span
   kMkmpFailed,       ///< the M-KMP could not give a base pose
+  kUnreachable,      ///< no base pose clears the obstacles with the target in reach (PlannedGoal::placement says why)
   kUpdateFailed,     ///< the T-KMP update failed (status in the event); the previous reference stays
 };
 
@@ -63,6 +70,7 @@ enum class GoalRefusal : std::uint8_t {
     case GoalRefusal::kViaInPast: return "via time not in the future";
     case GoalRefusal::kViaOutsideSpan: return "via time outside the learned span";
     case GoalRefusal::kMkmpFailed: return "no base pose from the M-KMP";
+    case GoalRefusal::kUnreachable: return "unreachable";
     case GoalRefusal::kUpdateFailed: return "T-KMP update failed";
   }
   return "unknown";
@@ -85,13 +93,18 @@ struct PlannedGoal {
   kmp::Goal goal{};            ///< for ReferencePort::update (base pose given)
   Vec3 velocity = Vec3::Zero();  ///< [m/s] W, run-time EE velocity requested at the via-point (pick only)
   bool outside_demos = false;  ///< the M-KMP input lies outside its reference bounding box (prior used)
+  double novelty = 0.0;        ///< [0, 1] the target's distance from the demonstrations (normalised eq. 4 variance)
+  BaseVec base_preference = BaseVec::Zero();  ///< the M-KMP pose [m, m, rad] before placement
+  world::PlacementReason placement = world::PlacementReason::kNone;  ///< why the target is unreachable
+  double base_moved = 0.0;     ///< [m] placement's metric distance from the M-KMP pose
 };
 
 /// Plans the goal for `obs` (see the file comment). `encoded` is the point the reference already encodes for the
 /// observation's role. kOk (goal planned or unchanged), or kInvalidArgument / kOutOfDomain / the M-KMP's status
-/// with *refusal set; nothing is changed anywhere.
+/// with *refusal set; the goal is not written (for kUnreachable, out.placement, out.base_preference and out.novelty
+/// say why).
 [[nodiscard]] Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, const SkillConfig& config,
                                const TaskKnowledge& task, const Vec3& encoded, const kmp::Mkmp& mkmp,
-                               PlannedGoal& out, GoalRefusal* refusal) noexcept;
+                               world::BasePlacement& placement, PlannedGoal& out, GoalRefusal* refusal) noexcept;
 
 }  // namespace wbl::skill

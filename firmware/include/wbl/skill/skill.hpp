@@ -60,7 +60,11 @@ struct GoalEvent {
   bool changed = true;             ///< false: the reference already encodes the target, no update was made
   double tau_via = 0.0;            ///< [s] reference time of the via-point
   Vec3 velocity = Vec3::Zero();    ///< [m/s] W run-time EE velocity asked at the via-point (pick)
-  BaseVec base_pose = BaseVec::Zero();  ///< M-KMP base pose [m, m, rad] W
+  BaseVec base_pose = BaseVec::Zero();  ///< the via-point's base pose [m, m, rad] W (placed)
+  BaseVec base_preference = BaseVec::Zero();  ///< the M-KMP pose before placement [m, m, rad] W
+  double base_moved = 0.0;         ///< [m] placement's distance from the M-KMP pose (metric of base_placement.hpp)
+  double novelty = 0.0;            ///< [0, 1] distance of the target from the demonstrations (normalised eq. 4)
+  world::PlacementReason placement = world::PlacementReason::kNone;  ///< kUnreachable: why
   bool outside_demos = false;
   Status status = Status::kOk;     ///< kOk = applied (inline) or queued (asynchronous port)
   GoalRefusal refusal = GoalRefusal::kNone;
@@ -117,7 +121,7 @@ struct SkillCounters {
 };
 
 /// Which part of Skill::init failed.
-enum class InitStage : std::uint8_t { kNone = 0, kConfig, kTkmp, kMkmp, kReference, kController };
+enum class InitStage : std::uint8_t { kNone = 0, kConfig, kTkmp, kMkmp, kReference, kController, kPlacement };
 
 [[nodiscard]] constexpr const char* to_string(InitStage s) noexcept {
   switch (s) {
@@ -127,6 +131,7 @@ enum class InitStage : std::uint8_t { kNone = 0, kConfig, kTkmp, kMkmp, kReferen
     case InitStage::kMkmp: return "M-KMP init";
     case InitStage::kReference: return "reactive reference init";
     case InitStage::kController: return "controller configuration";
+    case InitStage::kPlacement: return "base placement configuration";
   }
   return "unknown";
 }
@@ -192,6 +197,7 @@ class Skill {
   kmp::Tkmp* tkmp_ = nullptr;
   kmp::Mkmp* mkmp_ = nullptr;
   kmp::ReactiveReference reference_{};
+  world::BasePlacement placement_{};
   InlineReference inline_port_{reference_};
   ReferencePort* port_ = &inline_port_;
   control::Controller controller_{};

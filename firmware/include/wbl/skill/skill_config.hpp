@@ -45,6 +45,7 @@ struct SkillConfig {
   // ---- Robot geometry ------------------------------------------------------------------------------------------
   kinematics::MountConfig mount{};  ///< arm base R in the base frame B [m] (paper §3.2.1: x = 0.3875 m)
   world::Footprint footprint{};     ///< base footprint [m]
+  double base_clearance = 0.10;     ///< [m] a placed base pose keeps its footprint this far from every obstacle
 
   // ---- World ---------------------------------------------------------------------------------------------------
   world::ObstacleMap obstacles = world::paper_lab();  ///< tables and walls, frame W
@@ -100,6 +101,8 @@ constexpr void visit_skill_fields(Config& c, Visitor&& v) {
   v(FieldSpec{"mount_z", "m", T::kReal, 0.0, 2.0, "arm base in the base frame, z"}, c.mount.z);
   v(FieldSpec{"footprint_length", "m", T::kReal, 0.1, 3.0, "base footprint along x_B"}, c.footprint.length);
   v(FieldSpec{"footprint_width", "m", T::kReal, 0.1, 3.0, "base footprint along y_B"}, c.footprint.width);
+  v(FieldSpec{"base_clearance", "m", T::kReal, 0.0, 1.0, "placed base footprint to every obstacle"},
+    c.base_clearance);
   v.obstacles(c.obstacles);
 }
 
