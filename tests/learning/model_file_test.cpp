@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 #include "alloc_guard.hpp"
 #include "model_test_util.hpp"
 #include "wbl/learning/model_writer.hpp"
+#include "wbl/model/plausibility.hpp"
 
 namespace {
 
@@ -272,7 +274,7 @@ TEST(ModelFile, BadValuesWithValidCrcNameTheProblem) {
     const ParseResult r = parse(b);
     EXPECT_EQ(r.status, Status::kInvalidArgument);
     EXPECT_EQ(r.err.problem, ModelProblem::kBadHyperParameter);
-    EXPECT_STREQ(r.err.field, "mkmp.hyper");
+    EXPECT_STREQ(r.err.field, "mkmp.hyper.length_scale");
   }
   {  // pick after place
     auto b = valid_bytes();
@@ -296,6 +298,175 @@ TEST(ModelFile, BadValuesWithValidCrcNameTheProblem) {
     EXPECT_EQ(parse_model(nullptr, 100, *img, &err), Status::kInvalidArgument);
     EXPECT_EQ(err.problem, ModelProblem::kNullInput);
   }
+}
+
+// ---- Plausibility: finite but absurd content with a valid CRC (written by the model writer) ----------------------
+namespace {
+namespace pl = wbl::model::plausible;
+using wbl::model::ModelImage;
+using wbl::Mat3;
+using wbl::TkmpCov;
+using wbl::Vec3;
+
+struct AbsurdCase {
+  const char* what;                   // the wording
+  void (*edit)(ModelImage&);          // makes the model absurd
+  ModelProblem problem;
+  const char* field;
+  int index;
+  double bound;                       // ModelError::expected: the bound that was crossed
+};
+
+ModelImage& mu_all(ModelImage& m, int o, double v) {
+  for (int n = 0; n < m.tkmp.count; ++n) m.tkmp.points[static_cast<std::size_t>(n)].mu(o) = v;
+  return m;
+}
+
+const AbsurdCase kAbsurd[] = {
+    {"T-KMP mean of 1e300", [](ModelImage& m) { m.tkmp.points[7].mu.setConstant(1e300); },
+     ModelProblem::kImplausibleValue, "tkmp.mu.ee_position", 7, pl::kWorkspaceHalfExtent},
+    {"every EE x at 1e6 m", [](ModelImage& m) { mu_all(m, 0, 1e6); }, ModelProblem::kImplausibleValue,
+     "tkmp.mu.ee_position", 0, pl::kWorkspaceHalfExtent},
+    {"EE below the floor", [](ModelImage& m) { m.tkmp.points[3].mu(2) = -2.0; }, ModelProblem::kImplausibleValue,
+     "tkmp.mu.ee_position", 3, pl::kEeMinZ},
+    {"T-KMP mean EE velocity 100 m/s", [](ModelImage& m) { m.tkmp.points[9].mu(4) = 100.0; },
+     ModelProblem::kImplausibleValue, "tkmp.mu.ee_velocity", 9, pl::kMaxEeSpeed},
+    {"base 1e6 m away", [](ModelImage& m) { mu_all(m, 7, 1e6); }, ModelProblem::kImplausibleValue,
+     "tkmp.mu.base_position", 0, pl::kWorkspaceHalfExtent},
+    {"base yaw in degrees (1000)", [](ModelImage& m) { m.tkmp.points[0].mu(8) = 1000.0; },
+     ModelProblem::kImplausibleValue, "tkmp.mu.base_yaw", 0, pl::kMaxYaw},
+    {"EE path jumps 5 m in 0.25 s", [](ModelImage& m) { m.tkmp.points[40].mu(1) += 5.0; },
+     ModelProblem::kImplausibleValue, "tkmp.mu.ee_path_speed", 40, pl::kMaxEeSpeed},
+    {"base path jumps 5 m in 0.25 s", [](ModelImage& m) { m.tkmp.points[60].mu(6) += 5.0; },
+     ModelProblem::kImplausibleValue, "tkmp.mu.base_path_speed", 60, pl::kMaxBaseSpeed},
+    {"base turns 3 rad in 0.25 s", [](ModelImage& m) { m.tkmp.points[61].mu(8) += 3.0; },
+     ModelProblem::kImplausibleValue, "tkmp.mu.base_yaw_rate", 61, pl::kMaxBaseYawRate},
+    {"contact velocity 1e6 m/s", [](ModelImage& m) { m.task.contact_velocity = Vec3(1e6, 0, 0); },
+     ModelProblem::kImplausibleValue, "task.contact_velocity", -1, pl::kMaxEeSpeed},
+    {"prior gain 1e6", [](ModelImage& m) { m.mkmp_prior.gain(1, 1) = 1e6; }, ModelProblem::kImplausibleValue,
+     "mkmp.prior.gain", -1, pl::kMaxPriorGain},
+    {"prior offset 1e6", [](ModelImage& m) { m.mkmp_prior.offset(0) = 1e6; }, ModelProblem::kImplausibleValue,
+     "mkmp.prior.offset", -1, pl::kWorkspaceHalfExtent},
+    {"T-KMP Sigma = 1e300 I", [](ModelImage& m) { m.tkmp.points[11].sigma = 1e300 * TkmpCov::Identity(); },
+     ModelProblem::kImplausibleValue, "tkmp.sigma", 11, pl::kMaxVariance},
+    {"M-KMP Sigma = 1e300 I", [](ModelImage& m) { m.mkmp.points[4].sigma = 1e300 * Mat3::Identity(); },
+     ModelProblem::kImplausibleValue, "mkmp.sigma", 4, pl::kMaxVariance},
+    {"T-KMP variance 1e-20", [](ModelImage& m) { m.tkmp.points[2].sigma = 1e-20 * TkmpCov::Identity(); },
+     ModelProblem::kImplausibleValue, "tkmp.sigma", 2, pl::kMinVariance},
+    {"Sigma conditioned 1e14",
+     [](ModelImage& m) {
+       TkmpCov s = TkmpCov::Identity();
+       s(0, 0) = 1e-12;
+       s(1, 1) = 100.0;
+       m.tkmp.points[5].sigma = s;
+     },
+     ModelProblem::kIllConditioned, "tkmp.sigma", 5, pl::kMaxConditionBound},
+    {"T-KMP kernel length 1e-12 s", [](ModelImage& m) { m.tkmp_hyper.length_scale = 1e-12; },
+     ModelProblem::kBadHyperParameter, "tkmp.hyper.length_scale", -1, pl::kMinTkmpLength},
+    {"T-KMP kernel length 1e300 s", [](ModelImage& m) { m.tkmp_hyper.length_scale = 1e300; },
+     ModelProblem::kBadHyperParameter, "tkmp.hyper.length_scale", -1, pl::kMaxLengthToExtent * pl::kMaxTimeSpan},
+    {"T-KMP kernel length 0.01 s (< 1/4 of the 0.25 s spacing)",
+     [](ModelImage& m) { m.tkmp_hyper.length_scale = 0.01; }, ModelProblem::kBadHyperParameter,
+     "tkmp.hyper.length_scale", -1, std::nan("")},
+    {"T-KMP kernel length 1000 s (> 10 spans)", [](ModelImage& m) { m.tkmp_hyper.length_scale = 1000.0; },
+     ModelProblem::kBadHyperParameter, "tkmp.hyper.length_scale", -1, std::nan("")},
+    {"M-KMP kernel length 1e-12 m", [](ModelImage& m) { m.mkmp_hyper.length_scale = 1e-12; },
+     ModelProblem::kBadHyperParameter, "mkmp.hyper.length_scale", -1, pl::kMinMkmpLength},
+    {"M-KMP kernel length 1e300 m", [](ModelImage& m) { m.mkmp_hyper.length_scale = 1e300; },
+     ModelProblem::kBadHyperParameter, "mkmp.hyper.length_scale", -1, std::nan("")},
+    {"M-KMP kernel length 0.005 m (< 1/4 of the 0.07 m input spacing)",
+     [](ModelImage& m) { m.mkmp_hyper.length_scale = 0.005; }, ModelProblem::kBadHyperParameter,
+     "mkmp.hyper.length_scale", -1, std::nan("")},
+    {"lambda 1e300", [](ModelImage& m) { m.tkmp_hyper.lambda1 = 1e300; }, ModelProblem::kBadHyperParameter,
+     "tkmp.hyper.lambda1", -1, pl::kMaxLambda},
+    {"lambda 1e-300", [](ModelImage& m) { m.mkmp_hyper.lambda2 = 1e-300; }, ModelProblem::kBadHyperParameter,
+     "mkmp.hyper.lambda2", -1, pl::kMinLambda},
+    {"time span of 1e300 s", [](ModelImage& m) { m.tkmp.points[static_cast<std::size_t>(m.tkmp.count - 1)].s(0) = 1e300; },
+     ModelProblem::kImplausibleValue, "tkmp.s", 99, pl::kMaxTimeSpan},
+    {"negative times",
+     [](ModelImage& m) {
+       for (int n = 0; n < m.tkmp.count; ++n) m.tkmp.points[static_cast<std::size_t>(n)].s(0) -= 10.0;
+       m.task.t_pick -= 10.0;
+       m.task.t_place -= 10.0;
+     },
+     ModelProblem::kImplausibleValue, "tkmp.s", 0, 0.0},
+    {"unsorted times", [](ModelImage& m) { std::swap(m.tkmp.points[20].s(0), m.tkmp.points[21].s(0)); },
+     ModelProblem::kInputsNotIncreasing, "tkmp.s", 21, std::nan("")},
+    {"two T-KMP times 1 us apart", [](ModelImage& m) { m.tkmp.points[31].s(0) = m.tkmp.points[30].s(0) + 1e-6; },
+     ModelProblem::kInputsTooClose, "tkmp.s", 31, pl::kMinSeparationToLength * 0.5},
+    {"50 identical M-KMP inputs",
+     [](ModelImage& m) {
+       for (int n = 0; n < m.mkmp.count; ++n) m.mkmp.points[static_cast<std::size_t>(n)].s = Vec3(1.0, 0.0, 1.0);
+     },
+     ModelProblem::kInputsTooClose, "mkmp.s", 1, pl::kMinSeparationToLength * 0.1},
+    {"M-KMP input under the floor", [](ModelImage& m) { m.mkmp.points[8].s(2) = -3.0; },
+     ModelProblem::kImplausibleValue, "mkmp.s", 8, pl::kEeMinZ},
+    {"M-KMP base pose 1e6 m away", [](ModelImage& m) { m.mkmp.points[9].mu(1) = -1e6; },
+     ModelProblem::kImplausibleValue, "mkmp.mu.base_position", 9, -pl::kWorkspaceHalfExtent},
+    {"gmm_components = 0", [](ModelImage& m) { m.task.gmm_components = 0; }, ModelProblem::kBadMetadata,
+     "task.gmm_components", -1, pl::kMinGmmComponents},
+    {"gmm_components = 1e6", [](ModelImage& m) { m.task.gmm_components = 1000000; }, ModelProblem::kBadMetadata,
+     "task.gmm_components", -1, pl::kMaxGmmComponents},
+    {"duration 1e300 s", [](ModelImage& m) { m.task.duration = 1e300; }, ModelProblem::kImplausibleValue,
+     "task.duration", -1, pl::kMaxTimeSpan},
+    {"pick point 1e6 m away", [](ModelImage& m) { m.task.pick_position(0) = 1e6; }, ModelProblem::kImplausibleValue,
+     "task.pick_position", -1, pl::kWorkspaceHalfExtent},
+    {"base at place 1e6 m away", [](ModelImage& m) { m.task.base_at_place(1) = 1e6; },
+     ModelProblem::kImplausibleValue, "task.base_at_place", -1, pl::kWorkspaceHalfExtent},
+    {"arm mounted 5 m from the base", [](ModelImage& m) { m.task.arm_mount_x = 5.0; },
+     ModelProblem::kImplausibleValue, "task.arm_mount_x", -1, pl::kMaxArmMountX},
+};
+}  // namespace
+
+TEST(ModelFile, FiniteButAbsurdContentWithAValidCrcIsRefusedNamingTheField) {
+  for (const AbsurdCase& c : kAbsurd) {
+    auto m = wbl::test::random_model(kSeed);
+    c.edit(*m);
+    const ParseResult r = parse(wbl::learning::encode_model(*m));
+    EXPECT_EQ(r.status, Status::kInvalidArgument) << c.what;
+    EXPECT_EQ(r.err.problem, c.problem) << c.what << ": " << wbl::model::to_string(r.err.problem);
+    EXPECT_STREQ(r.err.field, c.field) << c.what;
+    EXPECT_EQ(r.err.index, c.index) << c.what;
+    if (!std::isnan(c.bound)) EXPECT_DOUBLE_EQ(r.err.expected, c.bound) << c.what;
+    EXPECT_TRUE(r.untouched) << c.what;
+  }
+}
+
+TEST(ModelFile, RelativeKernelLengthBoundsFollowTheInputs) {
+  // T-KMP: spacing ~0.25 s over a ~25 s span; M-KMP: ~0.07 m neighbours over ~3.5 m. The refusal names the bound.
+  auto m = wbl::test::random_model(kSeed);
+  const double span = m->tkmp.points[99].s(0) - m->tkmp.points[0].s(0);
+  m->tkmp_hyper.length_scale = 0.01;
+  ParseResult r = parse(wbl::learning::encode_model(*m));
+  EXPECT_DOUBLE_EQ(r.err.expected, pl::kMinLengthToSpacing * span / 99);
+  m->tkmp_hyper.length_scale = 1000.0;
+  r = parse(wbl::learning::encode_model(*m));
+  EXPECT_DOUBLE_EQ(r.err.expected, pl::kMaxLengthToExtent * span);
+  m->tkmp_hyper.length_scale = 0.5;
+  m->mkmp_hyper.length_scale = 1e300;
+  r = parse(wbl::learning::encode_model(*m));
+  EXPECT_DOUBLE_EQ(r.err.expected, pl::kMaxLengthToExtent * (4.0 * pl::kWorkspaceHalfExtent + pl::kEeMaxZ - pl::kEeMinZ));
+  m->mkmp_hyper.length_scale = 50.0;  // inside the absolute range, > 10 x the ~3.5 m input extent
+  r = parse(wbl::learning::encode_model(*m));
+  EXPECT_EQ(r.err.problem, ModelProblem::kBadHyperParameter);
+  EXPECT_GT(r.err.expected, 10 * 3.0);
+  EXPECT_LT(r.err.expected, 10 * 4.0);
+}
+
+TEST(ModelFile, PlausibilityBoundsAreInclusiveAndTheNextValueIsRefused) {
+  // At the bound: accepted; just beyond: refused. So the checks are exactly the documented ranges.
+  auto m = wbl::test::random_model(kSeed);
+  m->task.contact_velocity = Vec3(0.0, pl::kMaxEeSpeed, 0.0);
+  m->task.arm_mount_x = -pl::kMaxArmMountX;
+  m->task.gmm_components = pl::kMaxGmmComponents;
+  m->tkmp_hyper.lambda1 = pl::kMaxLambda;
+  m->tkmp.points[0].s(0) = 0.0;
+  EXPECT_EQ(parse(wbl::learning::encode_model(*m)).status, Status::kOk);
+  m->task.contact_velocity(1) = std::nextafter(pl::kMaxEeSpeed, 2.0);
+  const ParseResult r = parse(wbl::learning::encode_model(*m));
+  EXPECT_EQ(r.err.problem, ModelProblem::kImplausibleValue);
+  EXPECT_STREQ(r.err.field, "task.contact_velocity");
+  EXPECT_DOUBLE_EQ(r.err.found, std::nextafter(pl::kMaxEeSpeed, 2.0));
 }
 
 TEST(ModelFile, ParserDoesNotAllocate) {

@@ -1,5 +1,6 @@
 #pragma once
 // Helpers shared by the learning tests: synthetic models, raw file crafting, "object untouched" snapshots.
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -78,7 +79,9 @@ inline std::vector<std::uint8_t> raw_file(int t_in, int t_out, int t_count, int 
   return b;
 }
 
-/// A random but valid model (SPD covariances, increasing times), seeded.
+/// A random but valid and physically plausible model (wbl/model/plausibility.hpp), seeded: increasing times 0.25 s
+/// apart, means on random walks (EE path 0.35 m/s at most, EE velocity < 0.9 m/s, base < 0.3 m/s), SPD covariances
+/// with variances ~1e-4 and condition < 20, M-KMP inputs along a path ~0.07 m apart (l = 0.1 m).
 inline std::unique_ptr<model::ModelImage> random_model(std::uint64_t seed, int t_count = 100, int m_count = 50) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -86,10 +89,14 @@ inline std::unique_ptr<model::ModelImage> random_model(std::uint64_t seed, int t
   m->tkmp_hyper = {0.5, 1.0, 1.0};
   m->mkmp_hyper = {0.1, 1.0, 2.0};
   m->tkmp.count = t_count;
+  TkmpOutput walk;
+  walk << 0.7, 0.0, 1.0, 0, 0, 0, 0.0, 0.0, 0.0;
   for (int n = 0; n < t_count; ++n) {
     auto& p = m->tkmp.points[static_cast<std::size_t>(n)];
     p.s(0) = 0.25 * n + 0.01 * (u(rng) + 1.0);
-    for (int o = 0; o < kTkmpOutputDim; ++o) p.mu(o) = u(rng);
+    for (int o = 0; o < kTkmpOutputDim; ++o) walk(o) += 0.05 * u(rng);
+    p.mu = walk;
+    for (int o = 3; o < 6; ++o) p.mu(o) = 0.5 * u(rng);  // velocities: not a walk
     TkmpCov a;
     for (int r = 0; r < kTkmpOutputDim; ++r)
       for (int c = 0; c < kTkmpOutputDim; ++c) a(r, c) = 0.01 * u(rng);
@@ -99,7 +106,7 @@ inline std::unique_ptr<model::ModelImage> random_model(std::uint64_t seed, int t
   m->mkmp.count = m_count;
   for (int n = 0; n < m_count; ++n) {
     auto& p = m->mkmp.points[static_cast<std::size_t>(n)];
-    for (int i = 0; i < 3; ++i) p.s(i) = 2.0 * u(rng);
+    p.s = Vec3(0.5 + 0.07 * n, 0.3 * std::sin(0.2 * n) + 0.02 * u(rng), 1.0 + 0.02 * u(rng));
     for (int o = 0; o < 3; ++o) p.mu(o) = u(rng);
     Mat3 a;
     for (int r = 0; r < 3; ++r)

@@ -1,1 +1,1 @@
-wbl_firmware_component(model DEPS core)
+wbl_firmware_component(model DEPS core kinematics)

@@ -5,6 +5,7 @@
 #include "wbl/model/crc32.hpp"
 #include "wbl/model/model.hpp"
 #include "wbl/model/model_format.hpp"
+#include "wbl/model/plausibility.hpp"
 
 namespace wbl::model {
 namespace {
@@ -57,6 +58,23 @@ void read_sigma(const std::uint8_t* p, Eigen::Matrix<double, O, O>& s) noexcept 
   }
 }
 
+/// ||L^-1||_F^2 of the lower-triangular L stored in the lower part of `l` (column by column forward substitution on
+/// the unit vectors; an Eigen matrix-RHS triangular solve would take its blocking path and a heap buffer).
+template <int O>
+double inverse_factor_norm2(const Eigen::Matrix<double, O, O>& l) noexcept {
+  double sum = 0.0;
+  for (int c = 0; c < O; ++c) {
+    double x[O] = {};
+    for (int r = c; r < O; ++r) {
+      double v = r == c ? 1.0 : 0.0;
+      for (int k = c; k < r; ++k) v -= l(r, k) * x[k];
+      x[r] = v / l(r, r);
+      sum += x[r] * x[r];
+    }
+  }
+  return sum;
+}
+
 /// Validates the records of one reference set (count already range-checked).
 template <int I, int O>
 Status check_records(const std::uint8_t* d, std::size_t off, int count, bool increasing, const char* name_s,
@@ -88,6 +106,22 @@ Status check_records(const std::uint8_t* d, std::size_t off, int count, bool inc
       return rep.fail(Status::kInvalidArgument, ModelProblem::kNotPositiveDefinite, name_sigma, r + 8 * (I + O), 0,
                       0, n);
     }
+    // Variances in their plausible range (diagonal entry (k, k) is upper-triangle entry k O - k (k - 1) / 2).
+    for (int k = 0; k < O; ++k) {
+      const double v = sigma(k, k);
+      if (!plausible::in_range(v, plausible::kMinVariance, plausible::kMaxVariance)) {
+        const std::size_t tri = static_cast<std::size_t>(k * O - k * (k - 1) / 2);
+        return rep.fail(Status::kInvalidArgument, ModelProblem::kImplausibleValue, name_sigma,
+                        r + 8 * (I + O + tri), v < plausible::kMinVariance ? plausible::kMinVariance
+                                                                           : plausible::kMaxVariance, v, n);
+      }
+    }
+    // cond_2(S) <= trace(S) trace(S^-1), and trace(S^-1) = ||L^-1||_F^2 for S = L L^T.
+    const double cond_bound = sigma.trace() * inverse_factor_norm2<O>(llt.matrixLLT());
+    if (!(cond_bound <= plausible::kMaxConditionBound)) {
+      return rep.fail(Status::kInvalidArgument, ModelProblem::kIllConditioned, name_sigma, r + 8 * (I + O),
+                      plausible::kMaxConditionBound, cond_bound, n);
+    }
   }
   return Status::kOk;
 }
@@ -106,6 +140,206 @@ void decode_records(const std::uint8_t* d, std::size_t off, int count, kmp::Refe
 }
 
 Vec3 rd_vec3(const std::uint8_t* p) noexcept { return Vec3(rd_f64(p), rd_f64(p + 8), rd_f64(p + 16)); }
+
+namespace pl = plausible;
+
+/// kImplausibleValue unless lo <= v <= hi; `expected` is the bound that was crossed.
+Status range(double v, double lo, double hi, const char* field, std::size_t off, int index,
+             const Reporter& rep) noexcept {
+  if (pl::in_range(v, lo, hi)) return Status::kOk;
+  return rep.fail(Status::kInvalidArgument, ModelProblem::kImplausibleValue, field, off, v < lo ? lo : hi, v, index);
+}
+/// An EE position in W at `off` (3 reals).
+Status ee_position(const std::uint8_t* d, std::size_t off, const char* field, int index, const Reporter& rep) noexcept {
+  const double lo[3] = {-pl::kWorkspaceHalfExtent, -pl::kWorkspaceHalfExtent, pl::kEeMinZ};
+  const double hi[3] = {pl::kWorkspaceHalfExtent, pl::kWorkspaceHalfExtent, pl::kEeMaxZ};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Status s = range(rd_f64(d + off + 8 * i), lo[i], hi[i], field, off + 8 * i, index, rep);
+    if (s != Status::kOk) return s;
+  }
+  return Status::kOk;
+}
+/// A base pose [x, y, yaw] in W at `off`: position (field_xy) in the workspace, yaw (field_yaw) plausible.
+Status base_pose(const std::uint8_t* d, std::size_t off, const char* field_xy, const char* field_yaw, int index,
+                 const Reporter& rep) noexcept {
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Status s = range(rd_f64(d + off + 8 * i), -pl::kWorkspaceHalfExtent, pl::kWorkspaceHalfExtent, field_xy,
+                           off + 8 * i, index, rep);
+    if (s != Status::kOk) return s;
+  }
+  return range(rd_f64(d + off + 16), -pl::kMaxYaw, pl::kMaxYaw, field_yaw, off + 16, index, rep);
+}
+/// A speed (norm) at most `max`.
+Status speed(double v, double max, const char* field, std::size_t off, int index, const Reporter& rep) noexcept {
+  if (v <= max) return Status::kOk;
+  return rep.fail(Status::kInvalidArgument, ModelProblem::kImplausibleValue, field, off, max, v, index);
+}
+Status bad_length(const char* field, std::size_t off, double bound, double l, const Reporter& rep) noexcept {
+  return rep.fail(Status::kInvalidArgument, ModelProblem::kBadHyperParameter, field, off, bound, l);
+}
+/// Kernel length `l` against its absolute range [lo, hi].
+Status length_absolute(double l, double lo, double hi, const char* field, std::size_t off,
+                       const Reporter& rep) noexcept {
+  if (l < lo) return bad_length(field, off, lo, l, rep);
+  if (l > hi) return bad_length(field, off, hi, l, rep);
+  return Status::kOk;
+}
+/// Kernel length against the input extent: <= kMaxLengthToExtent * extent.
+Status length_vs_extent(double l, double extent, const char* field, std::size_t off, const Reporter& rep) noexcept {
+  if (l > pl::kMaxLengthToExtent * extent) return bad_length(field, off, pl::kMaxLengthToExtent * extent, l, rep);
+  return Status::kOk;
+}
+/// Kernel length against the typical input spacing: >= kMinLengthToSpacing * spacing.
+Status length_vs_spacing(double l, double spacing, const char* field, std::size_t off, const Reporter& rep) noexcept {
+  if (l < pl::kMinLengthToSpacing * spacing) return bad_length(field, off, pl::kMinLengthToSpacing * spacing, l, rep);
+  return Status::kOk;
+}
+
+constexpr std::size_t kTkmpRec = 8 * f::record_reals(kTkmpInputDim, kTkmpOutputDim);
+constexpr std::size_t kMkmpRec = 8 * f::record_reals(kMkmpInputDim, kMkmpOutputDim);
+
+/// T-KMP values (records already finite, increasing, with a valid covariance). The kernel length first: its
+/// absolute range and at most kMaxLengthToExtent spans (so that "duplicates" below are measured with a sane l), no
+/// duplicate times (a dt of 1e-12 s is a duplicate, not a fast path); then per record times in [0, kMaxTimeSpan],
+/// the mean's EE position, EE velocity and base pose, the path between consecutive means no faster than the robot;
+/// last the kernel length against the spacing.
+Status check_tkmp_values(const std::uint8_t* d, std::size_t off, int count, const Reporter& rep) noexcept {
+  namespace ti = tkmp_index;
+  const char* kField = "tkmp.hyper.length_scale";
+  const double l = rd_f64(d + f::kOffTkmpHyper);
+  const double span = rd_f64(d + off + static_cast<std::size_t>(count - 1) * kTkmpRec) - rd_f64(d + off);
+  Status s = length_absolute(l, pl::kMinTkmpLength, pl::kMaxLengthToExtent * pl::kMaxTimeSpan, kField,
+                             f::kOffTkmpHyper, rep);
+  if (s == Status::kOk && count >= 2) s = length_vs_extent(l, span, kField, f::kOffTkmpHyper, rep);
+  if (s != Status::kOk) return s;
+  for (int n = 1; n < count; ++n) {
+    const std::size_t r = off + static_cast<std::size_t>(n) * kTkmpRec;
+    const double dt = rd_f64(d + r) - rd_f64(d + r - kTkmpRec);
+    if (dt < pl::kMinSeparationToLength * l) {
+      return rep.fail(Status::kInvalidArgument, ModelProblem::kInputsTooClose, "tkmp.s", r,
+                      pl::kMinSeparationToLength * l, dt, n);
+    }
+  }
+  for (int n = 0; n < count; ++n) {
+    const std::size_t r = off + static_cast<std::size_t>(n) * kTkmpRec;
+    const std::size_t mu = r + 8 * kTkmpInputDim;
+    s = range(rd_f64(d + r), 0.0, pl::kMaxTimeSpan, "tkmp.s", r, n, rep);
+    if (s == Status::kOk) s = ee_position(d, mu + 8 * ti::kPos, "tkmp.mu.ee_position", n, rep);
+    if (s == Status::kOk) {
+      s = speed(rd_vec3(d + mu + 8 * ti::kVel).norm(), pl::kMaxEeSpeed, "tkmp.mu.ee_velocity", mu + 8 * ti::kVel, n,
+                rep);
+    }
+    if (s == Status::kOk) s = base_pose(d, mu + 8 * ti::kBase, "tkmp.mu.base_position", "tkmp.mu.base_yaw", n, rep);
+    if (s != Status::kOk) return s;
+    if (n == 0) continue;
+    const std::size_t prev = mu - kTkmpRec;
+    const double dt = rd_f64(d + r) - rd_f64(d + r - kTkmpRec);  // >= 1e-3 l > 0: checked above
+    const Vec3 dp = rd_vec3(d + mu + 8 * ti::kPos) - rd_vec3(d + prev + 8 * ti::kPos);
+    const Vec3 db = rd_vec3(d + mu + 8 * ti::kBase) - rd_vec3(d + prev + 8 * ti::kBase);
+    s = speed(dp.norm() / dt, pl::kMaxEeSpeed, "tkmp.mu.ee_path_speed", mu + 8 * ti::kPos, n, rep);
+    if (s == Status::kOk) {
+      s = speed(db.head<2>().norm() / dt, pl::kMaxBaseSpeed, "tkmp.mu.base_path_speed", mu + 8 * ti::kBase, n, rep);
+    }
+    if (s == Status::kOk) {
+      s = speed(std::fabs(db(2)) / dt, pl::kMaxBaseYawRate, "tkmp.mu.base_yaw_rate", mu + 8 * (ti::kBase + 2), n,
+                rep);
+    }
+    if (s != Status::kOk) return s;
+  }
+  if (count < 2) return Status::kOk;
+  return length_vs_spacing(l, span / (count - 1), kField, f::kOffTkmpHyper, rep);
+}
+
+/// M-KMP values: inputs (EE positions) in the workspace, means (base poses) plausible; then the kernel length: its
+/// absolute range, at most kMaxLengthToExtent x the largest input distance (unless every input is the same point),
+/// no duplicate inputs, and at least kMinLengthToSpacing x the median nearest-neighbour distance.
+Status check_mkmp_values(const std::uint8_t* d, std::size_t off, int count, const Reporter& rep) noexcept {
+  for (int n = 0; n < count; ++n) {
+    const std::size_t r = off + static_cast<std::size_t>(n) * kMkmpRec;
+    Status s = ee_position(d, r, "mkmp.s", n, rep);
+    if (s == Status::kOk) s = base_pose(d, r + 8 * kMkmpInputDim, "mkmp.mu.base_position", "mkmp.mu.base_yaw", n, rep);
+    if (s != Status::kOk) return s;
+  }
+  const char* kField = "mkmp.hyper.length_scale";
+  const double l = rd_f64(d + f::kOffMkmpHyper);
+  // Absolute ceiling: kMaxLengthToExtent x the sum of the workspace box's sides (>= its diagonal, the largest
+  // distance two inputs can have).
+  constexpr double kWorld = 4.0 * pl::kWorkspaceHalfExtent + (pl::kEeMaxZ - pl::kEeMinZ);
+  Status s = length_absolute(l, pl::kMinMkmpLength, pl::kMaxLengthToExtent * kWorld, kField, f::kOffMkmpHyper, rep);
+  if (s != Status::kOk) return s;
+  // Nearest-neighbour distances (O(N^2), N <= kMkmpReferenceCapacity), the largest distance and the closest pair.
+  double nn[kMkmpReferenceCapacity];
+  double extent = 0.0, closest = 1e300;
+  int closest_later = 0;
+  for (int i = 0; i < count; ++i) {
+    const Vec3 a = rd_vec3(d + off + static_cast<std::size_t>(i) * kMkmpRec);
+    nn[i] = 1e300;
+    for (int j = 0; j < count; ++j) {
+      if (j == i) continue;
+      const double dist = (a - rd_vec3(d + off + static_cast<std::size_t>(j) * kMkmpRec)).norm();
+      if (dist < nn[i]) nn[i] = dist;
+      if (dist > extent) extent = dist;
+      if (j < i && dist < closest) {
+        closest = dist;
+        closest_later = i;
+      }
+    }
+  }
+  if (count < 2) return Status::kOk;
+  if (extent > 0.0) {
+    s = length_vs_extent(l, extent, kField, f::kOffMkmpHyper, rep);
+    if (s != Status::kOk) return s;
+  }
+  if (closest < pl::kMinSeparationToLength * l) {
+    return rep.fail(Status::kInvalidArgument, ModelProblem::kInputsTooClose, "mkmp.s",
+                    off + static_cast<std::size_t>(closest_later) * kMkmpRec, pl::kMinSeparationToLength * l, closest,
+                    closest_later);
+  }
+  // Median nearest-neighbour distance (insertion sort of <= kMkmpReferenceCapacity values).
+  for (int i = 1; i < count; ++i) {
+    const double v = nn[i];
+    int j = i - 1;
+    for (; j >= 0 && nn[j] > v; --j) nn[j + 1] = nn[j];
+    nn[j + 1] = v;
+  }
+  return length_vs_spacing(l, nn[count / 2], kField, f::kOffMkmpHyper, rep);
+}
+
+/// The M-KMP prior: offset a plausible base pose, gain entries bounded.
+Status check_prior(const std::uint8_t* d, const Reporter& rep) noexcept {
+  const Status s = base_pose(d, f::kOffPriorOffset, "mkmp.prior.offset", "mkmp.prior.offset", -1, rep);
+  if (s != Status::kOk) return s;
+  for (std::size_t i = 0; i < 9; ++i) {
+    const std::size_t o = f::kOffPriorGain + 8 * i;
+    const Status g = range(rd_f64(d + o), -pl::kMaxPriorGain, pl::kMaxPriorGain, "mkmp.prior.gain", o, -1, rep);
+    if (g != Status::kOk) return g;
+  }
+  return Status::kOk;
+}
+
+/// Task metadata ranges (the consistency with the T-KMP span is checked by the caller).
+Status check_task_values(const std::uint8_t* d, const Reporter& rep) noexcept {
+  Status s = range(rd_f64(d + f::kOffTask + 16), 0.0, pl::kMaxTimeSpan, "task.duration", f::kOffTask + 16, -1, rep);
+  if (s == Status::kOk) s = ee_position(d, f::kOffPickPosition, "task.pick_position", -1, rep);
+  if (s == Status::kOk) s = ee_position(d, f::kOffPlacePosition, "task.place_position", -1, rep);
+  if (s == Status::kOk) {
+    s = speed(rd_vec3(d + f::kOffContactVelocity).norm(), pl::kMaxEeSpeed, "task.contact_velocity",
+              f::kOffContactVelocity, -1, rep);
+  }
+  if (s == Status::kOk) s = base_pose(d, f::kOffBaseAtPick, "task.base_at_pick", "task.base_at_pick", -1, rep);
+  if (s == Status::kOk) s = base_pose(d, f::kOffBaseAtPlace, "task.base_at_place", "task.base_at_place", -1, rep);
+  if (s == Status::kOk) {
+    s = range(rd_f64(d + f::kOffArmMountX), -pl::kMaxArmMountX, pl::kMaxArmMountX, "task.arm_mount_x",
+              f::kOffArmMountX, -1, rep);
+  }
+  if (s != Status::kOk) return s;
+  const std::uint32_t k = rd_u32(d + f::kOffGmmComponents);
+  if (k < pl::kMinGmmComponents || k > pl::kMaxGmmComponents) {
+    return rep.fail(Status::kInvalidArgument, ModelProblem::kBadMetadata, "task.gmm_components", f::kOffGmmComponents,
+                    k < pl::kMinGmmComponents ? pl::kMinGmmComponents : pl::kMaxGmmComponents, k);
+  }
+  return Status::kOk;
+}
 
 }  // namespace
 
@@ -199,11 +433,19 @@ Status parse_model(const std::uint8_t* data, std::size_t size, ModelImage& out, 
   if (!all_finite(data, f::kOffTkmpHyper, 6, bad)) {
     return rep.fail(Status::kInvalidArgument, ModelProblem::kNonFinite, "hyper", bad, 0, rd_f64(data + bad));
   }
+  static constexpr const char* kHyperFields[6] = {"tkmp.hyper.length_scale", "tkmp.hyper.lambda1",
+                                                   "tkmp.hyper.lambda2",      "mkmp.hyper.length_scale",
+                                                   "mkmp.hyper.lambda1",      "mkmp.hyper.lambda2"};
   for (std::size_t i = 0; i < 6; ++i) {
     const std::size_t off = f::kOffTkmpHyper + 8 * i;
-    if (!(rd_f64(data + off) > 0.0)) {
-      return rep.fail(Status::kInvalidArgument, ModelProblem::kBadHyperParameter,
-                      i < 3 ? "tkmp.hyper" : "mkmp.hyper", off, 0, rd_f64(data + off));
+    const double v = rd_f64(data + off);
+    if (!(v > 0.0)) {
+      return rep.fail(Status::kInvalidArgument, ModelProblem::kBadHyperParameter, kHyperFields[i], off, 0, v);
+    }
+    // Lambdas here; the length scales after the records (their range depends on the inputs).
+    if (i % 3 != 0 && !plausible::in_range(v, plausible::kMinLambda, plausible::kMaxLambda)) {
+      return rep.fail(Status::kInvalidArgument, ModelProblem::kBadHyperParameter, kHyperFields[i], off,
+                      v < plausible::kMinLambda ? plausible::kMinLambda : plausible::kMaxLambda, v);
     }
   }
   if (!all_finite(data, f::kOffPriorOffset, 12, bad)) {
@@ -219,6 +461,12 @@ Status parse_model(const std::uint8_t* data, std::size_t size, ModelImage& out, 
   if (s != Status::kOk) return s;
   s = check_records<kMkmpInputDim, kMkmpOutputDim>(data, m_off, m_count, false, "mkmp.s", "mkmp.mu", "mkmp.sigma",
                                                    rep);
+  if (s != Status::kOk) return s;
+  s = check_tkmp_values(data, t_off, t_count, rep);
+  if (s != Status::kOk) return s;
+  s = check_mkmp_values(data, m_off, m_count, rep);
+  if (s != Status::kOk) return s;
+  s = check_prior(data, rep);
   if (s != Status::kOk) return s;
 
   // Task metadata must describe this reference: pick before place, both inside the T-KMP span.
@@ -241,6 +489,8 @@ Status parse_model(const std::uint8_t* data, std::size_t size, ModelImage& out, 
   if (rd_u32(data + f::kOffDemoCount) < 1) {
     return rep.fail(Status::kInvalidArgument, ModelProblem::kBadMetadata, "task.demo_count", f::kOffDemoCount, 1, 0);
   }
+  s = check_task_values(data, rep);
+  if (s != Status::kOk) return s;
 
   // ---- everything is valid: decode into `out` ---------------------------------------------------------------------
   auto hyper = [&](std::size_t off) {

@@ -55,6 +55,8 @@ inline constexpr ArmArray kDddqMax{7500.0, 3750.0, 5000.0, 6250.0, 7500.0, 10000
 inline constexpr ArmArray kTauMax{87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0};
 /// Torque rate limit [Nm/s] (all joints).
 inline constexpr double kDtauMax = 1000.0;
+/// Cartesian EE translation speed limit [m/s] (FCI "Limits for Panda": p_dot max 1.7 m/s).
+inline constexpr double kCartesianSpeedMax = 1.7;
 
 /// libfranka "ready" pose, the project's q_a,init (robot_sim.md §1.4).
 inline constexpr ArmArray kQReady{0.0, -kPi / 4, 0.0, -3 * kPi / 4, 0.0, kPi / 2, kPi / 4};

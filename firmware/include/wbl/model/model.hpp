@@ -61,8 +61,15 @@ enum class ModelProblem : std::uint8_t {
   kNonFinite,             ///< NaN or Inf (kInvalidArgument)
   kNotPositiveDefinite,   ///< a covariance failed its Cholesky factorisation (kInvalidArgument)
   kInputsNotIncreasing,   ///< T-KMP times not strictly increasing (kInvalidArgument)
-  kBadHyperParameter,     ///< length scale / lambda not > 0 (kInvalidArgument)
+  kBadHyperParameter,     ///< length scale / lambda not > 0 or outside its plausible range, absolute or relative to
+                          ///< the inputs' spacing and extent (plausibility.hpp) (kInvalidArgument)
   kBadMetadata,           ///< inconsistent task metadata, e.g. t_pick outside the T-KMP span (kInvalidArgument)
+  kImplausibleValue,      ///< finite but outside its physically plausible range (plausibility.hpp): a position
+                          ///< outside the workspace, a speed above the robot's, a negative time, a variance of
+                          ///< 1e300 (kInvalidArgument)
+  kIllConditioned,        ///< a covariance's condition bound trace(S) trace(S^-1) above the plausible maximum
+                          ///< (kInvalidArgument)
+  kInputsTooClose,        ///< two reference inputs closer than 1e-3 length scales: duplicates (kInvalidArgument)
 };
 
 [[nodiscard]] constexpr const char* to_string(ModelProblem p) noexcept {
@@ -82,13 +89,17 @@ enum class ModelProblem : std::uint8_t {
     case ModelProblem::kInputsNotIncreasing: return "inputs not strictly increasing";
     case ModelProblem::kBadHyperParameter: return "bad hyper-parameter";
     case ModelProblem::kBadMetadata: return "inconsistent task metadata";
+    case ModelProblem::kImplausibleValue: return "value outside its plausible range";
+    case ModelProblem::kIllConditioned: return "covariance ill-conditioned";
+    case ModelProblem::kInputsTooClose: return "reference inputs too close (duplicates)";
   }
   return "unknown";
 }
 
 /// Why a file was refused: the problem, the field (a static string such as "tkmp.sigma" or "header.crc32"), the
 /// reference-point index (-1 if not a per-point field), the byte offset of the field in the file, and the expected
-/// vs found value where that makes sense (e.g. version 1 vs 2, CRC, dimension 9 vs 6, bytes needed vs available).
+/// vs found value where that makes sense (e.g. version 1 vs 2, CRC, dimension 9 vs 6, bytes needed vs available;
+/// for a range check the bound that was crossed vs the value, e.g. 1.7 m/s vs 1e6 m/s).
 struct ModelError {
   ModelProblem problem = ModelProblem::kNone;
   const char* field = "";
@@ -102,8 +113,11 @@ struct ModelError {
 /// ignored, e.g. the rest of a flash partition). Order of checks (the first failure is reported):
 ///   preamble length (kTruncated) -> magic (kCorrupt) -> declared size vs available (kTruncated) -> CRC-32 (kCorrupt)
 ///   -> format version (kVersionMismatch) -> reserved fields and size/layout consistency (kCorrupt) -> dimensions and
-///   counts vs config.hpp (kSizeMismatch) -> values: hyper-parameters, NaN/Inf, strictly increasing times,
-///   covariance Cholesky, metadata (kInvalidArgument).
+///   counts vs config.hpp (kSizeMismatch) -> values (kInvalidArgument): hyper-parameters (finite, > 0, lambda
+///   range), NaN/Inf in the header, per record (NaN/Inf, strictly increasing times, covariance Cholesky, variance
+///   range, condition bound, value ranges), T-KMP path speeds, kernel lengths (absolute, duplicates, relative to the
+///   spacing and extent) for the T-KMP then the M-KMP, the M-KMP prior, the task metadata. Ranges:
+///   plausibility.hpp; the full table: tools/learning/MODEL_FORMAT.md.
 /// On any failure `out` is not written and *err (if non-null) says why; on success *err is reset to kNone.
 [[nodiscard]] Status parse_model(const std::uint8_t* data, std::size_t size, ModelImage& out,
                                  ModelError* err = nullptr) noexcept;
