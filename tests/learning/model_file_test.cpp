@@ -427,7 +427,9 @@ TEST(ModelFile, FiniteButAbsurdContentWithAValidCrcIsRefusedNamingTheField) {
     EXPECT_EQ(r.err.problem, c.problem) << c.what << ": " << wbl::model::to_string(r.err.problem);
     EXPECT_STREQ(r.err.field, c.field) << c.what;
     EXPECT_EQ(r.err.index, c.index) << c.what;
-    if (!std::isnan(c.bound)) EXPECT_DOUBLE_EQ(r.err.expected, c.bound) << c.what;
+    if (!std::isnan(c.bound)) {
+      EXPECT_DOUBLE_EQ(r.err.expected, c.bound) << c.what;
+    }
     EXPECT_TRUE(r.untouched) << c.what;
   }
 }

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <vector>
 
+#include "wbl/io/file_io.hpp"
 #include "wbl/model/model.hpp"
+#include "wbl/model/model_format.hpp"
 
 #ifndef WBL_SOURCE_DIR
 #define WBL_SOURCE_DIR "."
@@ -15,12 +15,9 @@
 namespace wbl::sim::run {
 
 bool load_model(const std::string& path, ModelData& out, std::string* error) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    if (error) *error = path + ": cannot open the model file";
-    return false;
-  }
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  // Regular files only, at most kMaxHostFileBytes: a directory, /dev/zero or a FIFO is refused, never read.
+  std::vector<std::uint8_t> bytes;
+  if (!io::read_file(path, model::format::kMaxHostFileBytes, bytes, error, "model file")) return false;
   auto image = std::make_unique<model::ModelImage>();
   model::ModelError me;
   const Status st = model::parse_model(bytes.data(), bytes.size(), *image, &me);

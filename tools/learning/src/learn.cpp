@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include "wbl/learning/gmr.hpp"
+#include "wbl/model/plausibility.hpp"
 
 namespace wbl::learning {
 
@@ -24,10 +27,20 @@ void learn_model(const std::vector<demos::Demo>& raw, const LearnOptions& o, mod
                  LearnReport* report) {
   if (raw.empty()) throw std::invalid_argument("learn_model: no demonstrations");
   if (o.tkmp_points < 2 || o.tkmp_points > kTkmpReferenceCapacity) {
-    throw std::invalid_argument("learn_model: tkmp_points must be in [2, kTkmpReferenceCapacity]");
+    throw std::invalid_argument("learn_model: tkmp_points must be in [2, " + std::to_string(kTkmpReferenceCapacity) +
+                                "], got " + std::to_string(o.tkmp_points));
   }
   if (o.mkmp_max_points < 2 || o.mkmp_max_points > kMkmpReferenceCapacity) {
-    throw std::invalid_argument("learn_model: mkmp_max_points must be in [2, kMkmpReferenceCapacity]");
+    throw std::invalid_argument("learn_model: mkmp_max_points must be in [2, " +
+                                std::to_string(kMkmpReferenceCapacity) + "], got " +
+                                std::to_string(o.mkmp_max_points));
+  }
+  if (o.gmm_components < static_cast<int>(model::plausible::kMinGmmComponents) ||
+      o.gmm_components > static_cast<int>(model::plausible::kMaxGmmComponents)) {
+    throw std::invalid_argument("learn_model: gmm_components must be in [" +
+                                std::to_string(model::plausible::kMinGmmComponents) + ", " +
+                                std::to_string(model::plausible::kMaxGmmComponents) + "], got " +
+                                std::to_string(o.gmm_components));
   }
   LearnReport rep;
   const demos::Scene& sc = o.scene;
@@ -37,8 +50,16 @@ void learn_model(const std::vector<demos::Demo>& raw, const LearnOptions& o, mod
   for (const auto& d : raw) demos.push_back(map_to_robot(d, sc.arm_mount_x));
   double t_min = 1e300, dur_sum = 0.0;
   for (const auto& d : demos) {
-    if (d.samples.size() < 10) throw std::invalid_argument("learn_model: demo " + d.name + " has < 10 samples");
-    if (d.samples.front().t != 0.0) throw std::invalid_argument("learn_model: demo " + d.name + " must start at t = 0");
+    if (d.samples.size() < demos::demo_limits::kMinSamples) {
+      throw std::invalid_argument("learn_model: demo " + demo_label(d) + " has fewer than " +
+                                  std::to_string(demos::demo_limits::kMinSamples) + " samples");
+    }
+    if (d.samples.front().t != 0.0) {
+      throw std::invalid_argument("learn_model: demo " + demo_label(d) + " must start at t = 0");
+    }
+    if (!(d.samples.back().t <= model::plausible::kMaxTimeSpan)) {
+      throw std::invalid_argument("learn_model: demo " + demo_label(d) + " lasts longer than the model's span");
+    }
     t_min = std::min(t_min, d.samples.back().t);
     dur_sum += d.samples.back().t;
     rep.events.push_back(detect_events(d, sc.pick_a, sc.place_b));
@@ -65,7 +86,16 @@ void learn_model(const std::vector<demos::Demo>& raw, const LearnOptions& o, mod
   // Dense GMR mean EE path (at the demo rate), then inputs at equal arc-length spacing along it.
   std::vector<Vec3> path;
   const double dt = 0.01;
-  const int n_dense = static_cast<int>(std::floor(t_min / dt)) + 1;
+  // t_min is in (0, kMaxTimeSpan] (checked above), so the count fits an int; computed in double first regardless.
+  const double dense_steps = std::floor(t_min / dt);
+  if (!(dense_steps >= 1.0 && dense_steps <= model::plausible::kMaxTimeSpan / dt)) {
+    char msg[160];
+    std::snprintf(msg, sizeof msg,
+                  "learn_model: the shortest demonstration lasts %g s: outside [%g, %g] s (timestamps not in seconds?)",
+                  t_min, dt, model::plausible::kMaxTimeSpan);
+    throw std::invalid_argument(msg);
+  }
+  const int n_dense = static_cast<int>(dense_steps) + 1;
   for (int i = 0; i < n_dense; ++i) {
     TkmpOutput mu;
     TkmpCov cov;

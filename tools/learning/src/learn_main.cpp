@@ -1,23 +1,48 @@
 // wbl_learn: learns the model from demonstration CSVs and writes the model file (and optionally a C++ header).
 //   wbl_learn --demos DIR --out FILE.wblm [--cpp FILE.hpp --symbol NAME] [--components K] [--points N]
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <new>
+#include <stdexcept>
 #include <string>
 
+#include "wbl/io/file_io.hpp"
 #include "wbl/learning/learn.hpp"
 #include "wbl/learning/model_writer.hpp"
+#include "wbl/model/plausibility.hpp"
 
 namespace {
+// Exit codes: 0 = model written; 1 = the demonstrations or an output file were refused (message on stderr);
+// 2 = bad command line; 3 = internal error (an exception escaped the learner: a bug, reported, never an abort).
+constexpr int kExitData = 1, kExitUsage = 2, kExitInternal = 3;
+
 int usage() {
   std::fprintf(stderr,
                "usage: wbl_learn --demos DIR --out FILE.wblm [--cpp FILE.hpp] [--symbol NAME] [--components K] "
                "[--points N] [--quiet]\n");
-  return 2;
+  return kExitUsage;
 }
-}  // namespace
 
-int main(int argc, char** argv) {
+/// A whole decimal integer in [lo, hi]; false with a message naming the option otherwise ("12abc", "", "1e3").
+bool parse_int(const char* opt, const char* text, long lo, long hi, int& out) {
+  errno = 0;
+  char* end = nullptr;
+  const long v = std::strtol(text, &end, 10);
+  if (end == text || *end != '\0' || errno == ERANGE) {
+    std::fprintf(stderr, "wbl_learn: %s: not an integer: '%s'\n", opt, text);
+    return false;
+  }
+  if (v < lo || v > hi) {
+    std::fprintf(stderr, "wbl_learn: %s must be in [%ld, %ld], got %ld\n", opt, lo, hi, v);
+    return false;
+  }
+  out = static_cast<int>(v);
+  return true;
+}
+
+int run(int argc, char** argv) {
   std::string demos_dir, out, cpp, symbol = "kWblDefaultModel";
   bool quiet = false;
   wbl::learning::LearnOptions opt;
@@ -34,9 +59,12 @@ int main(int argc, char** argv) {
     } else if (a == "--symbol" && (v = next())) {
       symbol = v;
     } else if (a == "--components" && (v = next())) {
-      opt.gmm_components = std::atoi(v);
+      if (!parse_int("--components", v, wbl::model::plausible::kMinGmmComponents,
+                     wbl::model::plausible::kMaxGmmComponents, opt.gmm_components)) {
+        return kExitUsage;
+      }
     } else if (a == "--points" && (v = next())) {
-      opt.tkmp_points = std::atoi(v);
+      if (!parse_int("--points", v, 2, wbl::kTkmpReferenceCapacity, opt.tkmp_points)) return kExitUsage;
     } else if (a == "--quiet") {
       quiet = true;
     } else {
@@ -44,19 +72,28 @@ int main(int argc, char** argv) {
     }
   }
   if (demos_dir.empty() || out.empty()) return usage();
-  std::vector<wbl::demos::Demo> demos;
   std::string err;
+  // Outputs first: learning takes seconds, a typo in --out should not cost them.
+  if (!wbl::io::check_writable(out, &err, "model file") ||
+      (!cpp.empty() && !wbl::io::check_writable(cpp, &err, "C++ header"))) {
+    std::fprintf(stderr, "wbl_learn: %s\n", err.c_str());
+    return kExitData;
+  }
+  std::vector<wbl::demos::Demo> demos;
   if (!wbl::demos::read_demo_dir(demos_dir, demos, &err)) {
     std::fprintf(stderr, "wbl_learn: %s\n", err.c_str());
-    return 1;
+    return kExitData;
   }
   auto model = std::make_unique<wbl::model::ModelImage>();
   wbl::learning::LearnReport rep;
   try {
     wbl::learning::learn_model(demos, opt, *model, &rep);
-  } catch (const std::exception& e) {
+  } catch (const std::invalid_argument& e) {  // unusable demonstrations (named in the message)
     std::fprintf(stderr, "wbl_learn: %s\n", e.what());
-    return 1;
+    return kExitData;
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "wbl_learn: %s\n", e.what());
+    return kExitData;
   }
   const auto bytes = wbl::learning::encode_model(*model);
   // Self-check: the firmware parser must accept what we write.
@@ -64,14 +101,18 @@ int main(int argc, char** argv) {
   wbl::model::ModelError perr;
   const wbl::Status st = wbl::model::parse_model(bytes.data(), bytes.size(), *check, &perr);
   if (st != wbl::Status::kOk) {
-    std::fprintf(stderr, "wbl_learn: written model does not parse: %s (%s, field %s)\n", wbl::to_string(st),
-                 wbl::model::to_string(perr.problem), perr.field);
-    return 1;
+    // The demonstrations passed the reader but what was learned from them is not a plausible model (e.g. faster
+    // than the robot): name the field, the bound and the value, and write nothing.
+    std::fprintf(stderr, "wbl_learn: the learned model is refused by the firmware parser: %s (%s, field %s",
+                 wbl::to_string(st), wbl::model::to_string(perr.problem), perr.field);
+    if (perr.index >= 0) std::fprintf(stderr, "[%d]", perr.index);
+    std::fprintf(stderr, ", bound %g, value %g); nothing written\n", perr.expected, perr.found);
+    return kExitData;
   }
   if (!wbl::learning::write_bytes(out, bytes, &err) ||
       (!cpp.empty() && !wbl::learning::write_cpp_array(cpp, bytes, symbol, &err))) {
     std::fprintf(stderr, "wbl_learn: %s\n", err.c_str());
-    return 1;
+    return kExitData;
   }
   if (!quiet) {
     const auto& t = model->task;
@@ -100,4 +141,20 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Catch at main: whatever escapes is reported with an exit code, never an abort (std::terminate).
+  try {
+    return run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "wbl_learn: out of memory\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wbl_learn: internal error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "wbl_learn: internal error: unknown exception\n");
+  }
+  return kExitInternal;
 }

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace wbl::learning {
 
@@ -23,6 +25,7 @@ void unwrap_angles(std::vector<double>& a) {
 RobotDemo map_to_robot(const demos::Demo& demo, double arm_mount_x) {
   RobotDemo out;
   out.name = demo.name;
+  out.source = demo.source;
   std::vector<double> yaw;
   yaw.reserve(demo.samples.size());
   for (const auto& s : demo.samples) yaw.push_back(s.pelvis_yaw);
@@ -40,25 +43,32 @@ RobotDemo map_to_robot(const demos::Demo& demo, double arm_mount_x) {
   return out;
 }
 
+std::string demo_label(const RobotDemo& d) { return d.source.empty() ? d.name : d.name + " (" + d.source + ")"; }
+
 DemoEvents detect_events(const RobotDemo& d, const Vec3& a, const Vec3& b, double near_b, double stop_speed) {
-  if (d.samples.empty()) throw std::invalid_argument("detect_events: empty demo");
+  if (d.samples.empty()) throw std::invalid_argument("demo " + demo_label(d) + ": no samples");
   DemoEvents e;
-  double best = 1e300;
+  // Closest approach to A among the samples at a finite distance (the first of equals).
+  double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < d.samples.size(); ++i) {
     const double dist = (d.samples[i].ee_position - a).norm();
-    if (dist < best) {
+    if (std::isfinite(dist) && (e.pick_index < 0 || dist < best)) {
       best = dist;
       e.pick_index = static_cast<int>(i);
     }
+  }
+  if (e.pick_index < 0) {
+    throw std::invalid_argument("demo " + demo_label(d) +
+                                ": no sample has a finite distance to the pick point A (wrist positions overflow)");
   }
   // Arrival at B: the first sample after the pick within `near_b` of B whose velocity, averaged over +-5 samples
   // (marker noise is ~1 cm/s), is below `stop_speed`; fall back to the closest approach if the hand never stops.
   const std::size_t n = d.samples.size();
   std::size_t i_b = static_cast<std::size_t>(e.pick_index);
-  double best_b = 1e300;
+  double best_b = std::numeric_limits<double>::infinity();
   for (std::size_t i = static_cast<std::size_t>(e.pick_index); i < n; ++i) {
     const double dist = (d.samples[i].ee_position - b).norm();
-    if (dist < best_b) {
+    if (dist < best_b) {  // not finite: never closer, i_b stays a valid index
       best_b = dist;
       i_b = i;
     }

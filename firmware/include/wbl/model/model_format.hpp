@@ -51,6 +51,10 @@ inline constexpr std::size_t kOffBaseAtPlace = 304;   ///< f64[3] [m, m, rad]
 inline constexpr std::size_t kOffArmMountX = 328;     ///< f64 [m]
 inline constexpr std::size_t kHeaderSize = 336;       ///< first record
 
+/// Largest file a host tool reads as a model (the wbl::io::read_file cap): 1 MiB, 15x the largest model any build
+/// with the default capacities accepts (68 948 bytes). A bigger file is not a model and is refused before it is read.
+inline constexpr std::size_t kMaxHostFileBytes = std::size_t{1} << 20;
+
 /// Reals in one record of a model with input dimension `in` and output dimension `out`.
 [[nodiscard]] constexpr std::size_t record_reals(std::size_t in, std::size_t out) noexcept {
   return in + out + out * (out + 1) / 2;

@@ -26,8 +26,12 @@ struct RobotSample {
 
 struct RobotDemo {
   std::string name;
+  std::string source;  ///< the demonstration's file ("" if generated), for messages
   std::vector<RobotSample> samples;
 };
+
+/// "name (file)" (or just the name for a generated demo), for messages.
+[[nodiscard]] std::string demo_label(const RobotDemo& demo);
 
 /// Unwraps an angle sequence in place (jumps > pi become continuous); the first value is wrapped to (-pi, pi].
 void unwrap_angles(std::vector<double>& angles);
@@ -52,6 +56,8 @@ struct DemoEvents {
   BaseVec base_at_place = BaseVec::Zero();
 };
 
+/// Only samples at a finite distance count (a wrist at 1e200 m is at an infinite computed distance); throws
+/// std::invalid_argument naming the demo if the demo is empty or no sample is at a finite distance of A.
 [[nodiscard]] DemoEvents detect_events(const RobotDemo& demo, const Vec3& pick_a, const Vec3& place_b,
                                        double near_b = 0.03, double stop_speed = 0.02);
 
