@@ -8,6 +8,11 @@ wbl_add_gtest(wbl_sim_unit_tests
   LIBS wbl::sim wbl::plot)
 target_compile_definitions(wbl_sim_unit_tests PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+if(TARGET wbl_sim_run AND TARGET wbl_learning)
+  wbl_add_gtest(wbl_sim_model_load_test SOURCES model_load_test.cpp LIBS wbl::sim_run wbl::learning)
+  target_compile_definitions(wbl_sim_model_load_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
 if(TARGET wbl_sim_run AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/acceptance_test.cpp)
   wbl_add_gtest(wbl_sim_acceptance_tests SOURCES acceptance_test.cpp LIBS wbl::sim_run LABELS slow TIMEOUT 600)
   if(TARGET wbl_sim_acceptance_tests)  # not built with WBL_SLOW_TESTS=OFF
