@@ -161,3 +161,66 @@ TEST(GatewayClient, CyclicPathDoesNotAllocate) {
   EXPECT_EQ(g.heap_calls(), 0u);
   EXPECT_EQ(g.eigen_violations(), 0u);
 }
+
+// ---- Spoofing: a second sender on the gateway's state IDs -----------------------------------------------------------
+namespace {
+/// A node on the bus that listens to the gateway's ARM_STATE and sends its own with the next counter first.
+struct ArmStateSpoofer {
+  sc::MemoryEndpoint* ep = nullptr;
+  p::ArmStateMsg last{};
+  bool seen = false;
+  void listen() {
+    sc::RxFrame rx[64];
+    std::size_t n = 0;
+    do {
+      (void)ep->receive(rx, 64, n);
+      for (std::size_t i = 0; i < n; ++i) {
+        p::ArmStateMsg m{};
+        if (rx[i].frame.id == p::msg_id::kArmState && p::decode(rx[i].frame, m) == Status::kOk) {
+          last = m;
+          seen = true;
+        }
+      }
+    } while (n == 64);
+  }
+  void send_ahead(double q1) {
+    p::ArmStateMsg m = last;
+    m.counter = static_cast<std::uint8_t>(last.counter + 1);
+    m.q[0] = q1;
+    p::CanFrame f{};
+    ASSERT_EQ(p::encode(m, f), Status::kOk);
+    (void)ep->send(f);
+  }
+};
+}  // namespace
+
+TEST(GatewayClient, SpoofedArmStateOutsideTheJointLimitsStopsAndTheGenuineFramesAreKept) {
+  // The case: correct CRC and counter (one ahead of the gateway's), q1 = 3.9 rad.
+  Rig r;
+  ASSERT_EQ(r.run(50), Status::kOk);
+  ArmStateSpoofer spoof{&r.bus.endpoint(2)};
+  spoof.ep->clear();
+  int accepted = 0;
+  wbl::hal::ArmState a{};
+  wbl::hal::BaseState b{};
+  for (int i = 0; i < 64; ++i) {
+    r.gw.tick(r.clock.now_us());
+    spoof.listen();
+    if (spoof.seen) spoof.send_ahead(3.9);
+    (void)r.client.read(a);
+    (void)r.client.read(b);
+    if (a.valid && std::fabs(a.q[0] - 3.9) < 1e-6) ++accepted;
+    (void)r.client.write(r.base_cmd);
+    (void)r.client.write(r.arm_cmd);
+    r.clock.advance(1000);
+  }
+  std::printf("spoofed q1 = 3.9 rad: used by the controller for %d of 64 ticks; genuine frames dropped as repeated: %u\n",
+              accepted, r.client.monitor().stats().repeated);
+  EXPECT_EQ(accepted, 0);
+  EXPECT_TRUE(r.client.stop_required());
+  EXPECT_EQ(r.client.monitor().stats().repeated, 0u) << "genuine frames dropped as repeated";
+  EXPECT_LT(std::fabs(r.client.last_arm_state().q[0]), 3.0) << "the last accepted state is the gateway's";
+  r.gw.tick(r.clock.now_us());
+  EXPECT_EQ(r.gw.node.mode(), p::GatewayMode::kLatched);
+  EXPECT_EQ(r.gw.out.arm.hold, 1);
+}
