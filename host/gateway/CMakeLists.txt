@@ -3,7 +3,7 @@
 if(NOT TARGET wbl_hal_socketcan OR NOT TARGET wbl_sim)
   return()
 endif()
-add_library(wbl_gateway_emu STATIC src/emulator.cpp src/gateway_main.cpp src/can_hal.cpp)
+add_library(wbl_gateway_emu STATIC src/emulator.cpp src/gateway_main.cpp src/can_hal.cpp src/link_text.cpp)
 add_library(wbl::gateway_emu ALIAS wbl_gateway_emu)
 target_include_directories(wbl_gateway_emu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(wbl_gateway_emu PUBLIC wbl::sim wbl::hal_socketcan PRIVATE wbl::build_options)

@@ -6,6 +6,10 @@ wbl_add_gtest(can_protocol_test SOURCES protocol_test.cpp dbc_test.cpp monitor_t
               mutation_fuzz_test.cpp LIBS wbl::hal_socketcan)
 target_compile_definitions(can_protocol_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+if(TARGET wbl_gateway_emu)
+  wbl_add_gtest(can_link_text_test SOURCES link_text_test.cpp LIBS wbl::gateway_emu)
+endif()
+
 # Real-kernel vcan tests: label vcan (excluded from the native tier; tools/ci/tiers/20-vcan.sh runs them in UML).
 wbl_add_gtest(can_vcan_test SOURCES vcan_socket_test.cpp LIBS wbl::hal_socketcan LABELS vcan TIMEOUT 120)
 if(TARGET wbl_sim_run AND TARGET wbl_gateway_emu)

@@ -14,6 +14,7 @@ using wbl::Status;
 using wbl::hal::TimeUs;
 
 namespace {
+constexpr auto kReady = wbl::kinematics::panda::kQReady;
 struct Rig {
   sc::MemoryBus bus;
   sc::ManualClock clock;
@@ -26,7 +27,7 @@ struct Rig {
     EXPECT_EQ(client.configure(sc::GatewayClientConfig{}), Status::kOk);
     EXPECT_EQ(client.start(), Status::kOk);
     base_cmd.vx = 0.2;
-    for (auto& q : arm_cmd.q) q = 0.3;
+    for (std::size_t j = 0; j < arm_cmd.q.size(); ++j) arm_cmd.q[j] = kReady[j] + 0.05;
   }
   // One 1 ms control cycle: gateway step, then controller read -> write.
   Status cycle(wbl::hal::ArmState& a, wbl::hal::BaseState& b) {
@@ -55,7 +56,7 @@ TEST(GatewayClient, ClosedLoopFollowsCommandsWithoutFaults) {
   wbl::hal::ArmState a{};
   EXPECT_EQ(r.client.read(a), Status::kOk);
   EXPECT_EQ(a.valid, 1);
-  EXPECT_NEAR(a.q[3], 0.3, 1e-6);
+  EXPECT_NEAR(a.q[3], kReady[3] + 0.05, 1e-6);
   wbl::hal::BaseState b{};
   EXPECT_EQ(r.client.read(b), Status::kOk);
   EXPECT_NEAR(b.vx, 0.2, 1e-3);
@@ -218,9 +219,138 @@ TEST(GatewayClient, SpoofedArmStateOutsideTheJointLimitsStopsAndTheGenuineFrames
               accepted, r.client.monitor().stats().repeated);
   EXPECT_EQ(accepted, 0);
   EXPECT_TRUE(r.client.stop_required());
+  // Implausible state, and (once the STOP arrived) the gateway reporting LATCHED: nothing else.
+  EXPECT_EQ(r.client.faults(), lf::kImplausibleState | lf::kGatewayLatched) << r.client.faults();
   EXPECT_EQ(r.client.monitor().stats().repeated, 0u) << "genuine frames dropped as repeated";
+  EXPECT_EQ(r.client.monitor().stats().implausible, 64u);
+  EXPECT_GE(r.client.monitor().stats().arm_frames, 50u + 64u) << "every genuine frame accepted";
   EXPECT_LT(std::fabs(r.client.last_arm_state().q[0]), 3.0) << "the last accepted state is the gateway's";
+  const p::PlausibilityFinding& f = r.client.monitor().implausible_finding();
+  EXPECT_EQ(r.client.monitor().implausible_kind(), p::MessageKind::kArmState);
+  EXPECT_EQ(f.what, p::Implausible::kJointPosition);
+  EXPECT_EQ(f.index, 0);
+  EXPECT_EQ(f.value, 3.9);
+  EXPECT_DOUBLE_EQ(f.limit, wbl::kinematics::panda::kQMax[0] + 0.1);
+  EXPECT_EQ(r.client.read(a), Status::kCorrupt);
+  EXPECT_EQ(a.valid, 0);
   r.gw.tick(r.clock.now_us());
   EXPECT_EQ(r.gw.node.mode(), p::GatewayMode::kLatched);
+  EXPECT_EQ(r.gw.node.latch_reason(), p::latch_bit::kStopFrame);
   EXPECT_EQ(r.gw.out.arm.hold, 1);
+}
+
+TEST(GatewayClient, SpoofedButPlausibleArmStateIsCaughtAsTwoSendersByTheGenuineFrameWithItsCounter) {
+  Rig r;
+  ASSERT_EQ(r.run(50), Status::kOk);
+  ArmStateSpoofer spoof{&r.bus.endpoint(2)};
+  spoof.ep->clear();
+  wbl::hal::ArmState a{};
+  wbl::hal::BaseState b{};
+  r.gw.tick(r.clock.now_us());
+  spoof.listen();
+  ASSERT_TRUE(spoof.seen);
+  spoof.send_ahead(spoof.last.q[0] + 1e-4);  // inside every bound: accepted until the genuine frame arrives
+  (void)r.client.read(a);
+  EXPECT_FALSE(r.client.stop_required());
+  r.clock.advance(1000);
+  r.gw.tick(r.clock.now_us());  // the gateway's frame with the same counter, other content
+  EXPECT_EQ(r.client.read(a), Status::kCorrupt);
+  (void)r.client.read(b);
+  EXPECT_EQ(r.client.faults(), lf::kTwoSenders);
+  EXPECT_EQ(r.client.monitor().stats().conflicting, 1u);
+  EXPECT_EQ(a.valid, 0);
+}
+
+TEST(GatewayClient, ReplayedCopiesOfEveryStateFrameAreTwoSendersButOneDoubleReceptionIsNot) {
+  Rig r;
+  ASSERT_EQ(r.run(50), Status::kOk);
+  sc::MemoryEndpoint& replay = r.bus.endpoint(2);
+  replay.clear();
+  const auto copy_arm_states = [&](int max_copies) {
+    sc::RxFrame rx[64];
+    std::size_t n = 0;
+    (void)replay.receive(rx, 64, n);
+    for (std::size_t i = 0; i < n && max_copies > 0; ++i) {
+      if (rx[i].frame.id != p::msg_id::kArmState) continue;
+      (void)replay.send(rx[i].frame);  // bit-identical copy, right behind the original
+      --max_copies;
+    }
+  };
+  wbl::hal::ArmState a{};
+  wbl::hal::BaseState b{};
+  const auto tick = [&](int copies) {
+    r.gw.tick(r.clock.now_us());
+    copy_arm_states(copies);
+    (void)r.client.read(a);
+    (void)r.client.read(b);
+    (void)r.client.write(r.base_cmd);
+    (void)r.client.write(r.arm_cmd);
+    r.clock.advance(1000);
+  };
+  tick(1);  // a single double reception: counted, stale, no fault
+  for (int i = 0; i < 20; ++i) tick(0);
+  EXPECT_EQ(r.client.faults(), 0u);
+  EXPECT_EQ(r.client.monitor().stats().repeated, 1u);
+  int ticks = 0;
+  for (; ticks < 20 && !r.client.stop_required(); ++ticks) tick(1);  // a copy of every frame: a second sender
+  EXPECT_EQ(r.client.faults(), lf::kTwoSenders);
+  EXPECT_EQ(ticks, 3) << "the third resume after a repeat within 32 frames (the first was 21 frames ago)";
+}
+
+TEST(GatewayClient, OdometryJumpFromASecondSenderStops) {
+  Rig r;
+  ASSERT_EQ(r.run(50), Status::kOk);
+  sc::MemoryEndpoint& spoof = r.bus.endpoint(2);
+  spoof.clear();
+  r.gw.tick(r.clock.now_us());
+  r.gw.tick(r.clock.now_us() + 1000);  // make sure an odometry frame went out (500 Hz)
+  sc::RxFrame rx[64];
+  std::size_t n = 0;
+  (void)spoof.receive(rx, 64, n);
+  p::BaseOdomMsg last{};
+  bool seen = false;
+  for (std::size_t i = 0; i < n; ++i) seen = (rx[i].frame.id == p::msg_id::kBaseOdom && p::decode(rx[i].frame, last) == Status::kOk) || seen;
+  ASSERT_TRUE(seen);
+  last.counter = static_cast<std::uint8_t>(last.counter + 1);
+  last.x += 5.0;  // 5 m in 2 ms
+  p::CanFrame f{};
+  ASSERT_EQ(p::encode(last, f), Status::kOk);
+  (void)spoof.send(f);
+  wbl::hal::BaseState b{};
+  EXPECT_EQ(r.client.read(b), Status::kCorrupt);
+  EXPECT_EQ(b.valid, 0);
+  EXPECT_EQ(r.client.faults(), lf::kImplausibleState);
+  EXPECT_EQ(r.client.monitor().implausible_kind(), p::MessageKind::kBaseOdom);
+  EXPECT_EQ(r.client.monitor().implausible_finding().what, p::Implausible::kBasePositionStep);
+  EXPECT_LT(r.client.last_base_odom().x, 1.0) << "the spoofed pose is never the last state";
+}
+
+TEST(GatewayClient, AGatewayReportingAJointOutsideItsLimitsStops) {
+  Rig r;
+  ASSERT_EQ(r.run(50), Status::kOk);
+  r.gw.arm.q[3] = 0.5;  // a broken encoder: q4 must stay below -0.07 rad
+  (void)r.run(2);
+  EXPECT_TRUE(r.client.faults() & lf::kImplausibleState);
+  const auto& f = r.client.monitor().implausible_finding();
+  EXPECT_EQ(f.what, p::Implausible::kJointPosition);
+  EXPECT_EQ(f.index, 3);
+  EXPECT_GT(f.value, 0.49);  // the plant moved 2 mrad towards q* before it reported
+}
+
+TEST(GatewayClient, FaultAndLatchFlagsHaveNames) {
+  char buf[256];
+  EXPECT_EQ(p::describe_link_faults(lf::kArmTimeout | lf::kImplausibleState, buf, sizeof buf), 30u);
+  EXPECT_STREQ(buf, "arm timeout, implausible state");
+  (void)p::describe_link_faults(0, buf, sizeof buf);
+  EXPECT_STREQ(buf, "none");
+  (void)p::describe_link_faults(0x2f9f, buf, sizeof buf);  // the final message
+  EXPECT_STREQ(buf, "arm timeout, base timeout, gateway heartbeat timeout, arm counter jump, base counter jump, arm "
+                    "echo lag, base echo lag, gateway latched, bus off, send failed, operator stop");
+  (void)p::describe_link_faults(0xFFFF, buf, 24);
+  EXPECT_STREQ(buf, "arm timeout, base ti...");
+  for (int b = 0; b < 16; ++b) EXPECT_STRNE(p::link_fault_name(static_cast<std::uint16_t>(1u << b)), "unknown") << b;
+  (void)p::describe_latch_reasons(p::latch_bit::kCommandTimeout | p::latch_bit::kTwoSenders, buf, sizeof buf);
+  EXPECT_STREQ(buf, "command timeout, two senders on a command ID");
+  (void)p::describe_latch_reasons(0x80, buf, sizeof buf);
+  EXPECT_STREQ(buf, "unknown 0x80");
 }

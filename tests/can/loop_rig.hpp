@@ -1,10 +1,13 @@
 #pragma once
 // A socket-free closed loop for tests: GatewayClient on one endpoint, a GatewayNode + trivial plant on another
-// (the plant follows the commanded q and integrates the base twist), all on one ManualClock.
+// (the plant starts at the Panda's ready pose, follows the commanded q at most at the joint velocity limits and
+// integrates the base twist: a physically plausible robot), all on one ManualClock.
+#include <algorithm>
 #include <cstddef>
 
 #include "wbl/hal/socketcan/gateway_client.hpp"
 #include "wbl/hal/socketcan/memory_bus.hpp"
+#include "wbl/kinematics/panda.hpp"
 #include "wbl/protocol/gateway_node.hpp"
 
 namespace wbl::test {
@@ -23,6 +26,7 @@ struct PlantGateway {
   void init(hal::socketcan::CanTransport& b) {
     bus = &b;
     (void)node.configure(protocol::GatewayConfig{});
+    arm.q = kinematics::panda::kQReady;
     arm.valid = 1;
     base.valid = 1;
   }
@@ -34,7 +38,12 @@ struct PlantGateway {
       for (std::size_t i = 0; i < n; ++i) (void)node.on_frame(rx[i].frame, now);
     } while (n == 64);
     node.step(now, out);
-    if (!out.arm.hold) arm.q = out.arm.q;
+    if (!out.arm.hold) {
+      for (std::size_t j = 0; j < arm.q.size(); ++j) {
+        const double step = kinematics::panda::kDqMax[j] * 1e-3;  // one 1 ms tick at the velocity limit
+        arm.q[j] += std::clamp(out.arm.q[j] - arm.q[j], -step, step);
+      }
+    }
     if (!out.base.stop) {
       base.x += out.base.vx * 1e-3;
       base.vx = out.base.vx;

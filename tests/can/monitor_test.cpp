@@ -1,7 +1,10 @@
 // Fake-clock tests of the safety logic on both sides of the link: LinkMonitor (controller) and GatewayNode.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "wbl/protocol/gateway_node.hpp"
+#include "wbl/kinematics/panda.hpp"
 #include "wbl/protocol/link_monitor.hpp"
 
 namespace p = wbl::protocol;
@@ -22,6 +25,7 @@ struct MonitorRig {
     m.counter = arm_c++;
     m.cmd_echo = echo;
     m.valid = true;
+    m.q = wbl::kinematics::panda::kQReady;
     mon.on_arm_state(m, t);
   }
   void base(TimeUs t) {
@@ -191,6 +195,78 @@ TEST(LinkMonitor, FaultsStayLatchedUntilAnExplicitClear) {
   EXPECT_FALSE(r.mon.stop_required());
 }
 
+TEST(LinkMonitor, JointsMovingAtTheirVelocityLimitPassAndAStepBeyondIsRefusedWithoutConsumingItsCounter) {
+  MonitorRig r;
+  r.healthy(0, 5'000);
+  p::ArmStateMsg m{};
+  m.valid = true;
+  m.q = wbl::kinematics::panda::kQReady;
+  TimeUs t = 5'000;
+  for (int i = 0; i < 100; ++i, t += 1000) {  // joint 1 at 2.175 rad/s for 0.1 s
+    m.counter = r.arm_c++;
+    m.q[0] += 2.175e-3;
+    m.dq[0] = 2.175;
+    ASSERT_TRUE(r.mon.on_arm_state(m, t)) << i;
+  }
+  // Bunched by OS latency: two frames received at the same time are still a period apart at the sender.
+  m.counter = r.arm_c++;
+  m.q[0] += 2.175e-3;
+  EXPECT_TRUE(r.mon.on_arm_state(m, t));
+  m.counter = r.arm_c++;
+  m.q[0] += 2.175e-3;
+  EXPECT_TRUE(r.mon.on_arm_state(m, t));
+  ASSERT_FALSE(r.mon.stop_required());
+  // 0.05 rad in one frame: > 2.175 x 1.25 x (1 ms + 2 ms slack) = 8.2 mrad.
+  p::ArmStateMsg jump = m;
+  jump.counter = r.arm_c;
+  jump.q[0] += 0.05;
+  EXPECT_FALSE(r.mon.on_arm_state(jump, t + 1000));
+  EXPECT_EQ(r.mon.faults(), lf::kImplausibleState);
+  EXPECT_EQ(r.mon.implausible_finding().what, p::Implausible::kJointStep);
+  EXPECT_NEAR(r.mon.implausible_finding().limit, 2.175 * 1.25 * 3e-3 + 2e-6, 1e-12);
+  m.counter = r.arm_c++;  // the genuine frame with that counter: accepted, not "repeated"
+  m.q[0] += 2.175e-3;
+  EXPECT_TRUE(r.mon.on_arm_state(m, t + 1000));
+  EXPECT_EQ(r.mon.stats().repeated, 0u);
+  EXPECT_EQ(r.mon.stats().implausible, 1u);
+}
+
+TEST(LinkMonitor, StatesFlaggedInvalidAndWrappedHeadingsAreNotImplausible) {
+  MonitorRig r;  // no traffic yet: the first odometry frame below has no predecessor
+  p::ArmStateMsg m{};
+  m.counter = r.arm_c++;
+  m.valid = false;  // "no state": content unused
+  m.q[3] = 3.0;
+  EXPECT_TRUE(r.mon.on_arm_state(m, 5'000));
+  p::BaseOdomMsg o{};
+  o.valid = true;
+  o.counter = r.base_c++;
+  o.yaw = M_PI - 0.001;
+  EXPECT_TRUE(r.mon.on_base_odom(o, 6'000));
+  o.counter = r.base_c++;
+  o.yaw = -M_PI + 0.001;  // wrapped by the gateway: a 2 mrad turn, not a 6.28 rad jump
+  EXPECT_TRUE(r.mon.on_base_odom(o, 8'000));
+  o.counter = r.base_c++;
+  o.yaw = 1.0;
+  EXPECT_FALSE(r.mon.on_base_odom(o, 10'000));
+  EXPECT_EQ(r.mon.implausible_finding().what, p::Implausible::kBaseYawStep);
+  EXPECT_EQ(r.mon.faults(), lf::kImplausibleState);
+}
+
+TEST(LinkMonitor, RepeatedCounterWithOtherContentIsTwoSenders) {
+  MonitorRig r;
+  r.healthy(0, 5'000);
+  p::ArmStateMsg m{};
+  m.counter = static_cast<std::uint8_t>(r.arm_c - 1);  // the last accepted counter
+  m.valid = true;
+  m.q = wbl::kinematics::panda::kQReady;
+  m.q[2] += 1e-4;
+  EXPECT_FALSE(r.mon.on_arm_state(m, 5'000));
+  EXPECT_EQ(r.mon.faults(), lf::kTwoSenders);
+  EXPECT_EQ(r.mon.stats().conflicting, 1u);
+  EXPECT_EQ(r.mon.stats().repeated, 0u);
+}
+
 // ---- Gateway node --------------------------------------------------------------------------------------------
 namespace {
 struct GatewayRig {
@@ -279,7 +355,7 @@ TEST(GatewayNode, CorruptOrRepeatedCommandsAreRejectedAndDoNotFeedTheWatchdog) {
   r.run(0, 5'000);
   p::ArmCommandMsg m{};
   m.counter = r.arm_c;
-  m.q[0] = 1.0;
+  m.q[0] = 0.1005;
   p::CanFrame good{};
   ASSERT_EQ(p::encode(m, good), Status::kOk);
   p::CanFrame bad = good;
@@ -361,4 +437,83 @@ TEST(GatewayNode, PeriodicScheduleStaysOnItsGridAndSkipsMissedSlots) {
   EXPECT_TRUE(r.gw.base_odom_due(20'500));   // after a long gap: once, not a burst
   EXPECT_FALSE(r.gw.base_odom_due(21'000));
   EXPECT_TRUE(r.gw.base_odom_due(22'000));
+}
+
+TEST(GatewayNode, ImplausibleCommandsAreRefusedWithoutTheirCounterAndLatch) {
+  struct Case {
+    const char* what;
+    void (*edit)(p::ArmCommandMsg&);
+    p::Implausible expected;
+    int index;
+  };
+  const Case cases[] = {
+      {"q1* = 3.5 rad", [](p::ArmCommandMsg& m) { m.q[0] = 3.5; }, p::Implausible::kJointPosition, 0},
+      {"dq2* = 5 rad/s", [](p::ArmCommandMsg& m) { m.dq[1] = 5.0; }, p::Implausible::kJointVelocity, 1},
+      {"tau5 = 100 Nm (limit 12)", [](p::ArmCommandMsg& m) { m.tau[4] = 100.0; }, p::Implausible::kJointTorque, 4},
+      {"q3* steps 1 rad", [](p::ArmCommandMsg& m) { m.q[2] += 1.0; }, p::Implausible::kJointStep, 2},
+  };
+  for (const Case& c : cases) {
+    GatewayRig r;
+    r.run(0, 5'000);
+    p::ArmCommandMsg m{};
+    m.counter = r.arm_c;
+    m.q[0] = 0.1;
+    c.edit(m);
+    p::CanFrame f{};
+    ASSERT_EQ(p::encode(m, f), Status::kOk);
+    EXPECT_EQ(r.send(f, 5'000), Status::kInvalidArgument) << c.what;
+    EXPECT_EQ(r.gw.mode(), p::GatewayMode::kLatched) << c.what;
+    EXPECT_EQ(r.gw.latch_reason(), p::latch_bit::kImplausibleCommand) << c.what;
+    EXPECT_EQ(r.gw.implausible_finding().what, c.expected) << c.what;
+    EXPECT_EQ(r.gw.implausible_finding().index, c.index) << c.what;
+    EXPECT_EQ(r.arm_cmd(5'000), Status::kOk) << c.what << ": the genuine command with that counter still counts";
+    EXPECT_EQ(r.gw.stats().implausible, 1u);
+    r.gw.step(5'000, r.out);
+    EXPECT_EQ(r.out.arm.hold, 1) << c.what;
+  }
+  GatewayRig b;
+  b.run(0, 5'000);
+  EXPECT_EQ(b.base_cmd(5'000, 3.0), Status::kInvalidArgument);  // 3 m/s > 1.5 x 1.25
+  EXPECT_EQ(b.gw.implausible_finding().what, p::Implausible::kBaseVelocity);
+  EXPECT_EQ(b.gw.latch_reason(), p::latch_bit::kImplausibleCommand);
+}
+
+TEST(GatewayNode, HoldAndStopCommandsAndAQStarResyncAreNotImplausible) {
+  GatewayRig r;
+  r.run(0, 5'000);
+  p::ArmCommandMsg m{};
+  m.counter = r.arm_c++;
+  m.q[0] = 0.1 + 0.25;  // the controller re-synchronises q* to the measured q (resync_arm 0.2 rad)
+  p::CanFrame f{};
+  ASSERT_EQ(p::encode(m, f), Status::kOk);
+  EXPECT_EQ(r.send(f, 5'000), Status::kOk);
+  m.counter = r.arm_c++;
+  m.hold = true;
+  m.q[0] = 3.9;  // ignored while holding
+  m.tau[6] = 150.0;
+  ASSERT_EQ(p::encode(m, f), Status::kOk);
+  EXPECT_EQ(r.send(f, 6'000), Status::kOk);
+  m.counter = r.arm_c++;
+  m.hold = false;
+  m.q[0] = -1.0;  // after a hold, q* restarts anywhere within the limits
+  m.tau[6] = 0.0;
+  ASSERT_EQ(p::encode(m, f), Status::kOk);
+  EXPECT_EQ(r.send(f, 7'000), Status::kOk);
+  ASSERT_EQ(p::encode(p::BaseCommandMsg{r.base_c++, true, 4.0, 0, 9.0}, f), Status::kOk);  // STOP: values unused
+  EXPECT_EQ(r.send(f, 7'000), Status::kOk);
+  EXPECT_EQ(r.gw.mode(), p::GatewayMode::kActive);
+  EXPECT_EQ(r.gw.stats().implausible, 0u);
+}
+
+TEST(GatewayNode, ACommandIdWithTwoSendersLatches) {
+  GatewayRig r;
+  r.run(0, 5'000);
+  p::ArmCommandMsg m{};
+  m.counter = static_cast<std::uint8_t>(r.arm_c - 1);  // the last accepted counter, other content
+  m.q[0] = 0.1001;
+  p::CanFrame f{};
+  ASSERT_EQ(p::encode(m, f), Status::kOk);
+  EXPECT_EQ(r.send(f, 5'000), Status::kStale);
+  EXPECT_EQ(r.gw.latch_reason(), p::latch_bit::kTwoSenders);
+  EXPECT_EQ(r.gw.stats().conflicting, 1u);
 }

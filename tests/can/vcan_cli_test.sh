@@ -36,8 +36,9 @@ fail=0
 [ $gw_rc -eq 0 ] || { echo "FAIL: wbl gateway exited $gw_rc"; fail=1; }
 grep -q "^steps = 1500$" "$work/gateway.txt" || { echo "FAIL: the gateway did not execute 1500 steps"; fail=1; }
 grep -q "^corrupt = 0$" "$work/gateway.txt" || { echo "FAIL: corrupt frames at the gateway"; fail=1; }
+grep -q "^implausible = 0$" "$work/gateway.txt" || { echo "FAIL: implausible commands at the gateway"; fail=1; }
 # faults 0x2000 = the operator stop `wbl run` sends at the end of the run; anything else is a link fault.
-grep -qE "lost 0, repeated 0, corrupt 0, error frames 0, kernel drops 0, .* lock-step timeouts 0; faults 0x(0000|2000)$" \
+grep -qE "lost 0, repeated 0, corrupt 0, implausible 0, conflicting 0, error frames 0, kernel drops 0, .* lock-step timeouts 0; faults 0x(0000 \(none\)|2000 \(operator stop\))$" \
   "$work/run.txt" || { echo "FAIL: the controller saw a link fault"; fail=1; }
 echo "== candump log: $(grep -c '^(' "$work/candump.log") frames"
 "$checker" check "$work/candump.log" || { echo "FAIL: candump log check"; fail=1; }

@@ -46,7 +46,7 @@ struct VcanRig {
     client = std::make_unique<sc::GatewayClient>(ctrl_sock, clock);
     EXPECT_EQ(client->configure(sc::GatewayClientConfig{}), Status::kOk);
     EXPECT_EQ(client->start(), Status::kOk);
-    for (auto& q : arm_cmd.q) q = 0.2;
+    for (std::size_t j = 0; j < arm_cmd.q.size(); ++j) arm_cmd.q[j] = wbl::kinematics::panda::kQReady[j] + 0.05;
     base_cmd.vx = 0.1;
     return true;
   }

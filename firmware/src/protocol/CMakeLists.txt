@@ -1,1 +1,1 @@
-wbl_firmware_component(protocol DEPS core)
+wbl_firmware_component(protocol DEPS core kinematics)

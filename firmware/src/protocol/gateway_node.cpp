@@ -1,10 +1,35 @@
 #include "wbl/protocol/gateway_node.hpp"
 
+#include "wbl/protocol/detail/flag_names.hpp"
+
 namespace wbl::protocol {
+
+namespace {
+constexpr detail::NamedBit kLatchNames[] = {
+    {latch_bit::kStopFrame, "stop frame"},
+    {latch_bit::kCommandTimeout, "command timeout"},
+    {latch_bit::kHeartbeatTimeout, "controller heartbeat timeout"},
+    {latch_bit::kSequence, "command counter jump"},
+    {latch_bit::kImplausibleCommand, "implausible command"},
+    {latch_bit::kTwoSenders, "two senders on a command ID"},
+};
+}  // namespace
+
+const char* latch_reason_name(std::uint8_t bit) noexcept {
+  for (const auto& n : kLatchNames) {
+    if (n.bit == bit) return n.name;
+  }
+  return "unknown";
+}
+
+std::size_t describe_latch_reasons(std::uint8_t reasons, char* buf, std::size_t size) noexcept {
+  return detail::join_flag_names(kLatchNames, sizeof(kLatchNames) / sizeof(kLatchNames[0]), reasons, buf, size);
+}
 
 Status GatewayConfig::validate() const noexcept {
   if (command_timeout_us == 0 || heartbeat_timeout_us == 0 || max_counter_delta == 0 || arm_state_period_us == 0 ||
-      base_odom_period_us == 0 || heartbeat_period_us == 0) {
+      base_odom_period_us == 0 || heartbeat_period_us == 0 || limits.validate() != Status::kOk ||
+      two_sender_resumes == 0) {
     return Status::kInvalidConfig;
   }
   return Status::kOk;
@@ -24,6 +49,8 @@ void GatewayNode::reset(hal::TimeUs now) noexcept {
   latch_us_ = 0;
   arm_ = Stream{};
   base_ = Stream{};
+  finding_ = PlausibilityFinding{};
+  finding_kind_ = MessageKind::kCount;
   hb_seen_ = false;
   hb_last_us_ = 0;
   hb_seq_.reset();
@@ -54,7 +81,42 @@ bool GatewayNode::accept_counter(Stream& s, std::uint8_t counter, hal::TimeUs no
   stats_.lost += lost;
   s.last_us = now;
   s.echo = counter;
+  s.have_cmd = true;
+  s.repeats.on_advance();
+  if (s.repeats.suspicious(cfg_.two_sender_resumes)) latch(latch_bit::kTwoSenders, now);
   return true;
+}
+
+hal::TimeUs GatewayNode::elapsed(const Stream& s, std::uint8_t counter, hal::TimeUs period_us,
+                                 hal::TimeUs now) noexcept {
+  const auto steps = static_cast<std::uint8_t>(counter - s.seq.last());
+  const hal::TimeUs by_counter = static_cast<hal::TimeUs>(steps) * period_us;
+  const hal::TimeUs by_clock = now > s.last_us ? now - s.last_us : 0;
+  return by_counter > by_clock ? by_counter : by_clock;
+}
+
+Status GatewayNode::screen(Stream& s, std::uint8_t counter, bool same, const PlausibilityFinding& f, MessageKind kind,
+                           hal::TimeUs now) noexcept {
+  if (s.have_cmd && s.seq.has_last() && counter == s.seq.last()) {
+    if (same) {
+      ++stats_.repeated;
+    } else {
+      ++stats_.conflicting;  // one sender repeats a frame only bit for bit
+      latch(latch_bit::kTwoSenders, now);
+    }
+    s.repeats.on_repeat();
+    return Status::kStale;
+  }
+  if (!f.ok()) {  // refused before its counter is consumed: the genuine command with that counter still counts
+    ++stats_.implausible;
+    if (finding_.ok()) {
+      finding_ = f;
+      finding_kind_ = kind;
+    }
+    latch(latch_bit::kImplausibleCommand, now);
+    return Status::kInvalidArgument;
+  }
+  return Status::kOk;
 }
 
 Status GatewayNode::on_frame(const CanFrame& f, hal::TimeUs now) noexcept {
@@ -76,7 +138,13 @@ Status GatewayNode::on_frame(const CanFrame& f, hal::TimeUs now) noexcept {
     return st;
   }
   switch (m.kind) {
-    case MessageKind::kArmCmd:
+    case MessageKind::kArmCmd: {
+      const ArmCommandMsg* prev = arm_.have_cmd ? &arm_cmd_ : nullptr;
+      const hal::TimeUs dt = arm_.have_cmd ? elapsed(arm_, m.arm_cmd.counter, spec(MessageKind::kArmCmd).period_us, now)
+                                           : 0;
+      const Status sc = screen(arm_, m.arm_cmd.counter, prev != nullptr && same_content(m.arm_cmd, *prev),
+                               check_arm_command(cfg_.limits, m.arm_cmd, prev, dt), MessageKind::kArmCmd, now);
+      if (sc != Status::kOk) return sc;
       if (!accept_counter(arm_, m.arm_cmd.counter, now)) return Status::kStale;
       ++stats_.arm_cmds;
       arm_cmd_ = m.arm_cmd;
@@ -85,7 +153,11 @@ Status GatewayNode::on_frame(const CanFrame& f, hal::TimeUs now) noexcept {
         mode_ = GatewayMode::kActive;
       }
       return Status::kOk;
-    case MessageKind::kBaseCmd:
+    }
+    case MessageKind::kBaseCmd: {
+      const Status sc = screen(base_, m.base_cmd.counter, base_.have_cmd && same_content(m.base_cmd, base_cmd_),
+                               check_base_command(cfg_.limits, m.base_cmd), MessageKind::kBaseCmd, now);
+      if (sc != Status::kOk) return sc;
       if (!accept_counter(base_, m.base_cmd.counter, now)) return Status::kStale;
       ++stats_.base_cmds;
       base_cmd_ = m.base_cmd;
@@ -94,6 +166,7 @@ Status GatewayNode::on_frame(const CanFrame& f, hal::TimeUs now) noexcept {
         mode_ = GatewayMode::kActive;
       }
       return Status::kOk;
+    }
     case MessageKind::kClear:
       ++stats_.clears;
       // Explicit clear: back to idle; each stream is followed again from its next valid command (new sequence).
@@ -102,6 +175,11 @@ Status GatewayNode::on_frame(const CanFrame& f, hal::TimeUs now) noexcept {
       arm_.following = base_.following = false;
       arm_.seq.reset();
       base_.seq.reset();
+      arm_.have_cmd = base_.have_cmd = false;
+      arm_.repeats.reset();
+      base_.repeats.reset();
+      finding_ = PlausibilityFinding{};
+      finding_kind_ = MessageKind::kCount;
       hb_seen_ = false;
       hb_seq_.reset();
       return Status::kOk;

@@ -1,6 +1,41 @@
 #include "wbl/protocol/link_monitor.hpp"
 
+#include "wbl/protocol/detail/flag_names.hpp"
+
 namespace wbl::protocol {
+
+namespace {
+constexpr detail::NamedBit kLinkFaultNames[] = {
+    {link_fault::kArmTimeout, "arm timeout"},
+    {link_fault::kBaseTimeout, "base timeout"},
+    {link_fault::kHeartbeatTimeout, "gateway heartbeat timeout"},
+    {link_fault::kArmSequence, "arm counter jump"},
+    {link_fault::kBaseSequence, "base counter jump"},
+    {link_fault::kArmCorrupt, "arm frames corrupt"},
+    {link_fault::kBaseCorrupt, "base frames corrupt"},
+    {link_fault::kArmEchoLag, "arm echo lag"},
+    {link_fault::kBaseEchoLag, "base echo lag"},
+    {link_fault::kGatewayLatched, "gateway latched"},
+    {link_fault::kBusOff, "bus off"},
+    {link_fault::kTxFailed, "send failed"},
+    {link_fault::kBadCommand, "bad command"},
+    {link_fault::kOperator, "operator stop"},
+    {link_fault::kImplausibleState, "implausible state"},
+    {link_fault::kTwoSenders, "two senders on a state ID"},
+};
+}  // namespace
+
+const char* link_fault_name(std::uint16_t bit) noexcept {
+  for (const auto& n : kLinkFaultNames) {
+    if (n.bit == bit) return n.name;
+  }
+  return "unknown";
+}
+
+std::size_t describe_link_faults(std::uint16_t faults, char* buf, std::size_t size) noexcept {
+  return detail::join_flag_names(kLinkFaultNames, sizeof(kLinkFaultNames) / sizeof(kLinkFaultNames[0]), faults, buf,
+                                 size);
+}
 
 Status LinkMonitorConfig::validate() const noexcept {
   const auto ok_stream = [this](const StreamConfig& s) {
@@ -8,7 +43,7 @@ Status LinkMonitorConfig::validate() const noexcept {
            s.max_consecutive_errors >= 1;
   };
   if (!ok_stream(arm) || !ok_stream(base) || heartbeat_timeout_us == 0 || startup_grace_us == 0 ||
-      control_period_us == 0 || max_echo_lag == 0) {
+      control_period_us == 0 || max_echo_lag == 0 || limits.validate() != Status::kOk || two_sender_resumes == 0) {
     return Status::kInvalidConfig;
   }
   return Status::kOk;
@@ -26,6 +61,10 @@ void LinkMonitor::start(hal::TimeUs now) noexcept {
   start_us_ = now;
   arm_ = Stream{};
   base_ = Stream{};
+  arm_last_ = ArmStateMsg{};
+  base_last_ = BaseOdomMsg{};
+  finding_ = PlausibilityFinding{};
+  finding_kind_ = MessageKind::kCount;
   hb_seen_ = false;
   hb_last_us_ = 0;
   hb_seq_.reset();
@@ -70,20 +109,71 @@ bool LinkMonitor::accept(Stream& s, const StreamConfig& c, std::uint8_t counter,
   return true;
 }
 
+bool LinkMonitor::on_repeat(Stream& s, bool same, hal::TimeUs now) noexcept {
+  if (same) {
+    ++stats_.repeated;
+  } else {
+    ++stats_.conflicting;  // one sender repeats a frame only bit for bit
+    raise(link_fault::kTwoSenders, now);
+  }
+  s.repeats.on_repeat();
+  return false;
+}
+
+bool LinkMonitor::refuse_implausible(const PlausibilityFinding& f, MessageKind kind, hal::TimeUs now) noexcept {
+  if (f.ok()) return false;
+  ++stats_.implausible;
+  if (finding_.ok()) {
+    finding_ = f;
+    finding_kind_ = kind;
+  }
+  raise(link_fault::kImplausibleState, now);
+  return true;
+}
+
+hal::TimeUs LinkMonitor::elapsed(const Stream& s, std::uint8_t counter, hal::TimeUs period_us,
+                                 hal::TimeUs now) noexcept {
+  const auto steps = static_cast<std::uint8_t>(counter - s.seq.last());
+  const hal::TimeUs by_counter = static_cast<hal::TimeUs>(steps) * period_us;
+  const hal::TimeUs by_clock = now > s.last_us ? now - s.last_us : 0;
+  return by_counter > by_clock ? by_counter : by_clock;
+}
+
 bool LinkMonitor::on_arm_state(const ArmStateMsg& m, hal::TimeUs now) noexcept {
-  if (!accept(arm_, cfg_.arm, m.counter, link_fault::kArmSequence, now)) return false;
+  Stream& s = arm_;
+  if (s.seen && s.seq.has_last() && m.counter == s.seq.last()) return on_repeat(s, same_content(m, arm_last_), now);
+  // Plausibility before the counter is consumed: a refused frame leaves the counter to the genuine one.
+  const hal::TimeUs dt = s.seen ? elapsed(s, m.counter, spec(MessageKind::kArmState).period_us, now) : 0;
+  if (refuse_implausible(check_arm_state(cfg_.limits, m, s.seen ? &arm_last_ : nullptr, dt), MessageKind::kArmState,
+                         now)) {
+    return false;
+  }
+  if (!accept(s, cfg_.arm, m.counter, link_fault::kArmSequence, now)) return false;
+  s.repeats.on_advance();
+  if (s.repeats.suspicious(cfg_.two_sender_resumes)) raise(link_fault::kTwoSenders, now);
   ++stats_.arm_frames;
-  arm_.echo = m.cmd_echo;
-  arm_.echo_valid = true;
+  arm_last_ = m;
+  s.echo = m.cmd_echo;
+  s.echo_valid = true;
   if (m.latched) raise(link_fault::kGatewayLatched, now);
   return true;
 }
 
 bool LinkMonitor::on_base_odom(const BaseOdomMsg& m, hal::TimeUs now) noexcept {
-  if (!accept(base_, cfg_.base, m.counter, link_fault::kBaseSequence, now)) return false;
+  Stream& s = base_;
+  if (s.seen && s.seq.has_last() && m.counter == s.seq.last()) return on_repeat(s, same_content(m, base_last_), now);
+  const hal::TimeUs dt = s.seen ? elapsed(s, m.counter, spec(MessageKind::kBaseOdom).period_us, now) : 0;
+  if (refuse_implausible(check_base_odom(cfg_.limits, m, s.seen ? &base_last_ : nullptr, dt), MessageKind::kBaseOdom,
+                         now)) {
+    return false;
+  }
+  if (!accept(s, cfg_.base, m.counter, link_fault::kBaseSequence, now)) return false;
+  s.repeats.on_advance();
+  if (s.repeats.suspicious(cfg_.two_sender_resumes)) raise(link_fault::kTwoSenders, now);
   ++stats_.base_frames;
-  base_.echo = m.cmd_echo;
-  base_.echo_valid = true;
+  base_last_ = m;
+  s.echo = m.cmd_echo;
+  s.echo_valid = true;
   if (m.latched) raise(link_fault::kGatewayLatched, now);
   return true;
 }

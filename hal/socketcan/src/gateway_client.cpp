@@ -152,7 +152,8 @@ Status GatewayClient::stream_status(std::uint16_t timeout_bit, std::uint16_t cor
   const std::uint16_t f = monitor_.faults();
   if (f == 0) return Status::kOk;
   if ((f & timeout_bit) != 0) return Status::kTimeout;
-  if ((f & corrupt_bit) != 0) return Status::kCorrupt;
+  // Implausible content or a second sender: the link's data cannot be trusted, like corrupt frames.
+  if ((f & (corrupt_bit | lf::kImplausibleState | lf::kTwoSenders)) != 0) return Status::kCorrupt;
   return Status::kStale;
 }
 

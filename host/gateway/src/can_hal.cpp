@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "wbl/gateway/link_text.hpp"
+
 namespace wbl::gateway {
 
 namespace sc = hal::socketcan;
@@ -89,16 +91,20 @@ std::string describe(const sc::GatewayClient& c, const sc::CanSocket& s) {
   const auto& cs = c.stats();
   const auto& ls = c.monitor().stats();
   const auto& ts = s.stats();
-  char buf[512];
+  char buf[640];
   std::snprintf(buf, sizeof buf,
                 "CAN link: sent %u ARM_CMD, %u BASE_CMD, %u STOP, %u CLEAR; received %u ARM_STATE, %u BASE_ODOM, %u "
-                "GW_HEARTBEAT; lost %u, repeated %u, corrupt %u, error frames %u, kernel drops %llu, tx retries %llu, "
-                "tx failed %llu, lock-step timeouts %u; faults 0x%04x",
+                "GW_HEARTBEAT; lost %u, repeated %u, corrupt %u, implausible %u, conflicting %u, error frames %u, "
+                "kernel drops %llu, tx retries %llu, tx failed %llu, lock-step timeouts %u; faults %s",
                 cs.arm_cmds_sent, cs.base_cmds_sent, cs.stops_sent, cs.clears_sent, ls.arm_frames, ls.base_frames,
-                ls.heartbeats, ls.lost, ls.repeated, ls.corrupt, ls.error_frames,
+                ls.heartbeats, ls.lost, ls.repeated, ls.corrupt, ls.implausible, ls.conflicting, ls.error_frames,
                 static_cast<unsigned long long>(ts.rx_dropped), static_cast<unsigned long long>(ts.tx_retries),
-                static_cast<unsigned long long>(ts.tx_failed), cs.lockstep_timeouts, c.faults());
-  return buf;
+                static_cast<unsigned long long>(ts.tx_failed), cs.lockstep_timeouts,
+                describe_link_faults(c.faults()).c_str());
+  std::string out = buf;
+  const std::string finding = describe_finding(c.monitor().implausible_kind(), c.monitor().implausible_finding());
+  if (!finding.empty()) out += "; first implausible: " + finding;
+  return out;
 }
 
 }  // namespace wbl::gateway

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "wbl/gateway/link_text.hpp"
+
 namespace wbl::gateway {
 
 namespace p = protocol;
@@ -45,10 +47,13 @@ bool EmulatorSummary::write(const std::string& path) const {
   std::fprintf(f, "grasp_ee_velocity = %.6f %.6f %.6f\n", object.grasp_ee_velocity[0], object.grasp_ee_velocity[1],
                object.grasp_ee_velocity[2]);
   std::fprintf(f, "min_object_distance_to_place = %.6f\n", min_object_distance_to_place);
-  std::fprintf(f, "mode = %d\nlatch_reason = %u\n", static_cast<int>(mode), latch_reason);
+  std::fprintf(f, "mode = %d\nlatch_reason = %u\nlatch_reasons = %s\n", static_cast<int>(mode), latch_reason,
+               describe_latch_reasons(latch_reason).c_str());
   std::fprintf(f, "arm_cmds = %u\nbase_cmds = %u\nstops = %u\nclears = %u\ncorrupt = %u\nunknown = %u\n",
                gateway.arm_cmds, gateway.base_cmds, gateway.stops, gateway.clears, gateway.corrupt, gateway.unknown);
-  std::fprintf(f, "repeated = %u\nlost = %u\n", gateway.repeated, gateway.lost);
+  std::fprintf(f, "repeated = %u\nlost = %u\nimplausible = %u\nconflicting = %u\n", gateway.repeated, gateway.lost,
+               gateway.implausible, gateway.conflicting);
+  if (!implausible.empty()) std::fprintf(f, "first_implausible = %s\n", implausible.c_str());
   std::fprintf(f, "frames_sent = %llu\nframes_received = %llu\ntx_errors = %llu\n",
                static_cast<unsigned long long>(frames_sent), static_cast<unsigned long long>(frames_received),
                static_cast<unsigned long long>(tx_errors));
@@ -207,6 +212,7 @@ EmulatorSummary Emulator::summary() const {
   s.gateway = node_.stats();
   s.mode = node_.mode();
   s.latch_reason = node_.latch_reason();
+  s.implausible = describe_finding(node_.implausible_kind(), node_.implausible_finding());
   s.frames_sent = sent_;
   s.frames_received = received_;
   s.tx_errors = tx_errors_;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "wbl/gateway/emulator.hpp"
+#include "wbl/gateway/link_text.hpp"
 #include "wbl/hal/socketcan/can_socket.hpp"
 
 namespace wbl::gateway {
@@ -138,10 +139,13 @@ int gateway_main(int argc, char** argv) {
     return 1;
   }
   if (!quiet) {
-    std::printf("%s: %.3f s simulated (%llu steps); %u ARM_CMD, %u BASE_CMD, %u STOP, %u corrupt, %u unknown; mode %d "
-                "latch 0x%02x; object %s%s\n",
+    static constexpr const char* kModes[] = {"idle", "active", "latched"};
+    std::printf("%s: %.3f s simulated (%llu steps); %u ARM_CMD, %u BASE_CMD, %u STOP, %u corrupt, %u unknown, %u "
+                "implausible, %u conflicting; mode %s, latch %s%s%s; object %s%s\n",
                 argv[0], s.t_end, static_cast<unsigned long long>(s.steps), s.gateway.arm_cmds, s.gateway.base_cmds,
-                s.gateway.stops, s.gateway.corrupt, s.gateway.unknown, static_cast<int>(s.mode), s.latch_reason,
+                s.gateway.stops, s.gateway.corrupt, s.gateway.unknown, s.gateway.implausible, s.gateway.conflicting,
+                kModes[static_cast<int>(s.mode)], describe_latch_reasons(s.latch_reason).c_str(),
+                s.implausible.empty() ? "" : "; first implausible: ", s.implausible.c_str(),
                 s.object.grasped ? "grasped" : "not grasped", s.object.placed ? ", placed" : "");
   }
   return st == Status::kOk ? 0 : 1;

@@ -260,6 +260,8 @@ inline constexpr std::uint8_t kStopFrame = 0x01;        ///< a STOP frame arrive
 inline constexpr std::uint8_t kCommandTimeout = 0x02;   ///< no valid ARM_CMD / BASE_CMD within the timeout
 inline constexpr std::uint8_t kHeartbeatTimeout = 0x04; ///< no valid CTRL_HEARTBEAT within its timeout
 inline constexpr std::uint8_t kSequence = 0x08;         ///< command counter jumped by more than allowed
+inline constexpr std::uint8_t kImplausibleCommand = 0x10;  ///< a command no robot can follow (plausibility.hpp)
+inline constexpr std::uint8_t kTwoSenders = 0x20;       ///< two sources on a command ID
 }  // namespace latch_bit
 
 }  // namespace wbl::protocol

@@ -12,11 +12,15 @@
 ///   kLatched : base stopped, arm holding, commands ignored (still validated and echoed) until a valid CLEAR.
 /// Latch causes (latch_bit): STOP frame (any frame on the STOP ID, even a corrupt one: fail-safe), no valid command
 /// on a followed stream for command_timeout_us, no CTRL_HEARTBEAT for heartbeat_timeout_us (once one was seen),
-/// or a command counter jump larger than max_counter_delta.
+/// a command counter jump larger than max_counter_delta, an implausible command (plausibility.hpp: q* outside the
+/// joint limits, dq*/tau/twist above the limits, a q* step the joint cannot make; refused without consuming its
+/// counter), or two senders on a command ID (a repeated counter with other content, or two_sender_resumes resumes
+/// after a repeat within 32 frames).
 #include <cstdint>
 
 #include "wbl/hal/messages.hpp"
 #include "wbl/protocol/codec.hpp"
+#include "wbl/protocol/plausibility.hpp"
 #include "wbl/protocol/sequence.hpp"
 #include "wbl/status.hpp"
 
@@ -31,15 +35,25 @@ struct GatewayConfig {
   hal::TimeUs arm_state_period_us = 1'000;    ///< [us] ARM_STATE cycle
   hal::TimeUs base_odom_period_us = 2'000;    ///< [us] BASE_ODOM cycle
   hal::TimeUs heartbeat_period_us = 100'000;  ///< [us] GW_HEARTBEAT cycle
+  PhysicalLimits limits{};                    ///< what a command may ask for (plausibility.hpp)
+  std::uint8_t two_sender_resumes = 3;        ///< resumes after a repeat within 32 frames that mean two senders
   [[nodiscard]] Status validate() const noexcept;
 };
+
+/// Name of one latch_bit ("command timeout"); "unknown" for a bit that is not defined.
+[[nodiscard]] const char* latch_reason_name(std::uint8_t bit) noexcept;
+/// The names of every set latch bit, ", "-separated ("none" for 0), into `buf` (always terminated). Returns the
+/// length written.
+std::size_t describe_latch_reasons(std::uint8_t reasons, char* buf, std::size_t size) noexcept;
 
 struct GatewayStats {
   std::uint32_t arm_cmds = 0, base_cmds = 0;  ///< accepted command frames
   std::uint32_t stops = 0, clears = 0;
   std::uint32_t corrupt = 0;    ///< known ID rejected by the decoder
   std::uint32_t unknown = 0;    ///< ID not in the protocol, or a frame only the gateway sends
-  std::uint32_t repeated = 0;   ///< counter not advanced
+  std::uint32_t repeated = 0;   ///< counter not advanced, same content
+  std::uint32_t conflicting = 0;  ///< counter not advanced, other content (two senders)
+  std::uint32_t implausible = 0;  ///< commands refused by the plausibility checks
   std::uint32_t lost = 0;       ///< counter steps > 1
 };
 
@@ -79,17 +93,27 @@ class GatewayNode {
   [[nodiscard]] const GatewayConfig& config() const noexcept { return cfg_; }
   [[nodiscard]] bool following_arm() const noexcept { return arm_.following; }
   [[nodiscard]] bool following_base() const noexcept { return base_.following; }
+  /// The first implausible command since reset()/CLEAR and its message (kCount: none).
+  [[nodiscard]] const PlausibilityFinding& implausible_finding() const noexcept { return finding_; }
+  [[nodiscard]] MessageKind implausible_kind() const noexcept { return finding_kind_; }
 
  private:
   struct Stream {
     SequenceCheck seq{};
+    RepeatPattern repeats{};
     bool following = false;
+    bool have_cmd = false;  // a command of this stream was accepted since reset()/CLEAR
     hal::TimeUs last_us = 0;
     std::uint8_t echo = 0;
   };
   static bool due(hal::TimeUs& next, hal::TimeUs period, hal::TimeUs now) noexcept;
   void latch(std::uint8_t reason, hal::TimeUs now) noexcept;
   bool accept_counter(Stream& s, std::uint8_t counter, hal::TimeUs now) noexcept;
+  /// Repeated counter (stale, or two senders when `same` is false) or an implausible command: kStale /
+  /// kInvalidArgument after counting and latching; kOk if the command may go on to the counter check.
+  Status screen(Stream& s, std::uint8_t counter, bool same, const PlausibilityFinding& f, MessageKind kind,
+                hal::TimeUs now) noexcept;
+  static hal::TimeUs elapsed(const Stream& s, std::uint8_t counter, hal::TimeUs period_us, hal::TimeUs now) noexcept;
 
   GatewayConfig cfg_{};
   bool configured_ = false;
@@ -99,6 +123,8 @@ class GatewayNode {
   Stream arm_{}, base_{};
   ArmCommandMsg arm_cmd_{};
   BaseCommandMsg base_cmd_{};
+  PlausibilityFinding finding_{};
+  MessageKind finding_kind_ = MessageKind::kCount;
   bool hb_seen_ = false;
   hal::TimeUs hb_last_us_ = 0;
   SequenceCheck hb_seq_{};

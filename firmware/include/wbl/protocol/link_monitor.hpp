@@ -11,11 +11,20 @@
 ///   corrupt   : max_consecutive_errors invalid frames (CRC, length, range) on a stream in a row
 ///   echo lag  : the gateway's CMD_ECHO trails our last sent command counter by more than max_echo_lag
 ///   gateway   : the gateway reports LATCHED, or its heartbeat times out, or the bus reported bus-off
-/// Single lost/corrupt/repeated frames are counted, not faulted (the timeout bounds their effect).
+///   implausible state : a state frame with a correct CRC and counter whose content no robot produces (joint
+///               outside its limits, a step faster than the joint or the base can move, an odometry jump;
+///               plausibility.hpp). The frame is refused without consuming its counter, so the genuine frame with
+///               that counter is still accepted (and kept as the last state); the first finding is kept.
+///   two senders : a state ID carries frames of two sources: a repeated counter with different content (one
+///               sender repeats a frame only bit for bit), or the stream resumes after a repeated counter
+///               two_sender_resumes times within 32 frames (interleaved copies).
+/// Single lost/corrupt/identical repeated frames are counted, not faulted (the timeout bounds their effect).
+#include <cstddef>
 #include <cstdint>
 
 #include "wbl/hal/messages.hpp"
 #include "wbl/protocol/codec.hpp"
+#include "wbl/protocol/plausibility.hpp"
 #include "wbl/protocol/sequence.hpp"
 #include "wbl/status.hpp"
 
@@ -39,7 +48,15 @@ inline constexpr std::uint16_t kBusOff = 1u << 10;
 inline constexpr std::uint16_t kTxFailed = 1u << 11;   ///< a command could not be sent (ENOBUFS after retries)
 inline constexpr std::uint16_t kBadCommand = 1u << 12; ///< the controller asked for NaN/Inf (not encodable)
 inline constexpr std::uint16_t kOperator = 1u << 13;   ///< stop requested by the application
+inline constexpr std::uint16_t kImplausibleState = 1u << 14;  ///< a state frame no robot produces (plausibility.hpp)
+inline constexpr std::uint16_t kTwoSenders = 1u << 15;        ///< two sources on a state ID
 }  // namespace link_fault
+
+/// Name of one link_fault bit ("arm timeout"); "unknown" for a bit that is not defined.
+[[nodiscard]] const char* link_fault_name(std::uint16_t bit) noexcept;
+/// The names of every set bit, ", "-separated ("arm timeout, implausible state"; "none" for 0), into `buf`
+/// (always terminated; cut with "..." when too small). Returns the length written.
+std::size_t describe_link_faults(std::uint16_t faults, char* buf, std::size_t size) noexcept;
 
 struct StreamConfig {
   hal::TimeUs timeout_us;              ///< [us] max age of the last valid frame
@@ -54,14 +71,19 @@ struct LinkMonitorConfig {
   hal::TimeUs startup_grace_us = 500'000;      ///< [us] first state frames must arrive within this after start()
   std::uint8_t max_echo_lag = 8;               ///< commands in flight before the echo is called stale
   hal::TimeUs control_period_us = kControlPeriodUs;  ///< how often step() runs (for the latency bound)
-  /// kInvalidConfig unless every state timeout + control period <= kMaxStopLatencyUs, deltas >= 1, errors >= 1.
+  PhysicalLimits limits{};                     ///< what a measured state may be (plausibility.hpp)
+  std::uint8_t two_sender_resumes = 3;         ///< resumes after a repeat within 32 frames that mean two senders
+  /// kInvalidConfig unless every state timeout + control period <= kMaxStopLatencyUs, deltas >= 1, errors >= 1,
+  /// the limits are valid and two_sender_resumes >= 1.
   [[nodiscard]] Status validate() const noexcept;
 };
 
 struct LinkStats {
   std::uint32_t arm_frames = 0, base_frames = 0, heartbeats = 0;  ///< valid frames
   std::uint32_t lost = 0;        ///< frames missing according to counter steps
-  std::uint32_t repeated = 0;    ///< delta-0 frames rejected
+  std::uint32_t repeated = 0;    ///< delta-0 frames with the last accepted content, rejected
+  std::uint32_t conflicting = 0; ///< delta-0 frames with other content (two senders), rejected
+  std::uint32_t implausible = 0; ///< frames refused by the plausibility checks
   std::uint32_t corrupt = 0;     ///< known ID, rejected by the decoder (CRC, length, range, format)
   std::uint32_t unknown = 0;     ///< IDs not in the protocol (ignored)
   std::uint32_t error_frames = 0;
@@ -74,7 +96,8 @@ class LinkMonitor {
   /// Starts supervision at `now` (resets faults, sequences, stats).
   void start(hal::TimeUs now) noexcept;
 
-  /// Feeds a decoded state frame; true if accepted (counter advanced), false if rejected as repeated/jumped.
+  /// Feeds a decoded state frame; true if accepted (counter advanced), false if rejected as repeated, jumped,
+  /// implausible or conflicting.
   bool on_arm_state(const ArmStateMsg& m, hal::TimeUs now) noexcept;
   bool on_base_odom(const BaseOdomMsg& m, hal::TimeUs now) noexcept;
   void on_gw_heartbeat(const GwHeartbeatMsg& m, hal::TimeUs now) noexcept;
@@ -103,6 +126,9 @@ class LinkMonitor {
   [[nodiscard]] hal::TimeUs arm_last_us() const noexcept { return arm_.last_us; }
   [[nodiscard]] hal::TimeUs base_last_us() const noexcept { return base_.last_us; }
   [[nodiscard]] const LinkStats& stats() const noexcept { return stats_; }
+  /// The first plausibility finding since start()/clear() and the message it was in (kCount: none).
+  [[nodiscard]] const PlausibilityFinding& implausible_finding() const noexcept { return finding_; }
+  [[nodiscard]] MessageKind implausible_kind() const noexcept { return finding_kind_; }
   [[nodiscard]] const LinkMonitorConfig& config() const noexcept { return cfg_; }
 
  private:
@@ -113,6 +139,7 @@ class LinkMonitor {
 
   struct Stream {
     SequenceCheck seq{};
+    RepeatPattern repeats{};
     bool seen = false;
     hal::TimeUs last_us = 0;
     std::uint8_t consecutive_errors = 0;
@@ -122,6 +149,12 @@ class LinkMonitor {
   static constexpr hal::TimeUs kNever = ~hal::TimeUs{0};
   /// Shared acceptance of a valid frame; returns false if the counter check rejected it.
   bool accept(Stream& s, const StreamConfig& c, std::uint8_t counter, std::uint16_t seq_fault, hal::TimeUs now) noexcept;
+  /// A repeated counter: stale if `same`, else two senders. Always false (rejected).
+  bool on_repeat(Stream& s, bool same, hal::TimeUs now) noexcept;
+  /// Refuses an implausible frame (keeps the first finding). Returns true if `f` is a finding.
+  bool refuse_implausible(const PlausibilityFinding& f, MessageKind kind, hal::TimeUs now) noexcept;
+  /// Time since the last accepted frame of `s` for a step check: max(counter steps x period, receive-time gap).
+  static hal::TimeUs elapsed(const Stream& s, std::uint8_t counter, hal::TimeUs period_us, hal::TimeUs now) noexcept;
   void check_stream(Stream& s, const StreamConfig& c, std::uint16_t timeout_fault, bool sent_any, std::uint8_t sent,
                     bool& synced, hal::TimeUs& first_sent_us, std::uint16_t lag_fault, hal::TimeUs now) noexcept;
 
@@ -129,6 +162,10 @@ class LinkMonitor {
   bool configured_ = false;
   hal::TimeUs start_us_ = 0;
   Stream arm_{}, base_{};
+  ArmStateMsg arm_last_{};   // last accepted (plausibility steps, repeated-content comparison)
+  BaseOdomMsg base_last_{};
+  PlausibilityFinding finding_{};
+  MessageKind finding_kind_ = MessageKind::kCount;
   bool hb_seen_ = false;
   hal::TimeUs hb_last_us_ = 0;
   SequenceCheck hb_seq_{};

@@ -46,6 +46,7 @@ struct EmulatorSummary {
   protocol::GatewayStats gateway{};
   protocol::GatewayMode mode = protocol::GatewayMode::kIdle;
   std::uint8_t latch_reason = 0;
+  std::string implausible;  ///< the first implausible command (describe_finding), "" if none
   std::uint64_t frames_sent = 0, frames_received = 0, tx_errors = 0;
   double min_object_distance_to_place = 1e9;  ///< [m] over the run
   /// Writes `key = value` lines.

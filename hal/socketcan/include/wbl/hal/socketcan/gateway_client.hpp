@@ -60,7 +60,8 @@ class GatewayClient final : public hal::BaseIo, public hal::ArmIo {
   Status poll() noexcept;
 
   /// Latest odometry/joint state. kOk; kNotFound (nothing yet); when faulted: the stream's own fault as kTimeout
-  /// (missing), kCorrupt (bad frames), kStale (counter/echo), else kStale, with out.valid = 0.
+  /// (missing), kCorrupt (bad frames, an implausible state or two senders on a state ID), kStale (counter/echo),
+  /// else kStale, with out.valid = 0. The state is always the last accepted one: an implausible frame never is.
   Status read(BaseState& out) noexcept override;
   Status read(ArmState& out) noexcept override;
   /// Sends the command (or the safe stop/hold while faulted). kOk, kBusy/kIoError (transport; the link faults).
