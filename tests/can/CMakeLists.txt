@@ -9,6 +9,11 @@ target_compile_definitions(can_protocol_test PRIVATE WBL_SOURCE_DIR="${PROJECT_S
 if(TARGET wbl_gateway_emu)
   wbl_add_gtest(can_link_text_test SOURCES link_text_test.cpp LIBS wbl::gateway_emu)
 endif()
+if(TARGET wbl_gateway_emu AND TARGET wbl_sim_run)
+  # The whole pick-and-place through the protocol on the in-memory bus: no false plausibility alarms.
+  wbl_add_gtest(can_memory_pick_place_test SOURCES memory_pick_place_test.cpp LIBS wbl::gateway_emu wbl::sim_run)
+  target_compile_definitions(can_memory_pick_place_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 # Real-kernel vcan tests: label vcan (excluded from the native tier; tools/ci/tiers/20-vcan.sh runs them in UML).
 wbl_add_gtest(can_vcan_test SOURCES vcan_socket_test.cpp LIBS wbl::hal_socketcan LABELS vcan TIMEOUT 120)
