@@ -10,9 +10,13 @@ if(TARGET wbl_gateway_emu)
   wbl_add_gtest(can_link_text_test SOURCES link_text_test.cpp LIBS wbl::gateway_emu)
 endif()
 if(TARGET wbl_gateway_emu AND TARGET wbl_sim_run)
-  # The whole pick-and-place through the protocol on the in-memory bus: no false plausibility alarms.
-  wbl_add_gtest(can_memory_pick_place_test SOURCES memory_pick_place_test.cpp LIBS wbl::gateway_emu wbl::sim_run)
-  target_compile_definitions(can_memory_pick_place_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Every shipped scenario through the protocol on the in-memory bus: no false plausibility alarms. 3 s native,
+  # 60 s under ASan/UBSan (the protocol code is covered there by can_protocol_test): label slow.
+  wbl_add_gtest(can_memory_pick_place_test SOURCES memory_pick_place_test.cpp LIBS wbl::gateway_emu wbl::sim_run
+                LABELS slow)
+  if(TARGET can_memory_pick_place_test)  # not built with WBL_SLOW_TESTS=OFF
+    target_compile_definitions(can_memory_pick_place_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
 endif()
 
 # Real-kernel vcan tests: label vcan (excluded from the native tier; tools/ci/tiers/20-vcan.sh runs them in UML).

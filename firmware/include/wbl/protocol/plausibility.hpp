@@ -94,7 +94,10 @@ struct PlausibilityFinding {
 /// interleaved on one ID produce it again and again. suspicious() once `threshold` resumes are in the window.
 class RepeatPattern {
  public:
-  void reset() noexcept { history_ = 0, last_repeat_ = false; }
+  void reset() noexcept {
+    history_ = 0;
+    last_repeat_ = false;
+  }
   void on_repeat() noexcept {
     history_ <<= 1;
     last_repeat_ = true;
