@@ -4,8 +4,14 @@ wbl_add_gtest(learning_test
           file_io_test.cpp demo_input_test.cpp
   LIBS wbl::learning wbl::fw_kmp wbl::io)
 target_include_directories(learning_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The command-line tests start wbl_learn themselves: through the emulator in cross builds (qemu-aarch64).
+set(_wbl_learn_cmd "$<TARGET_FILE:wbl_learn>")
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " _wbl_emulator)
+  set(_wbl_learn_cmd "${_wbl_emulator} $<TARGET_FILE:wbl_learn>")
+endif()
 target_compile_definitions(learning_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           WBL_LEARN_EXE="$<TARGET_FILE:wbl_learn>")
+                           WBL_LEARN_EXE="${_wbl_learn_cmd}")
 add_dependencies(learning_test wbl_learn)  # the command-line tests run it
 
 # Re-learns the shipped model from the shipped demos (~5 s native; far slower under qemu/sanitizers): label slow.
