@@ -19,5 +19,5 @@ add_library(wbl_sim_run STATIC src/tick_log.cpp src/runner.cpp src/row_writer.cp
             src/mcap_writer.cpp src/log_mcap.cpp src/replay_html.cpp ${CMAKE_CURRENT_BINARY_DIR}/replay_assets.cpp)
 add_library(wbl::sim_run ALIAS wbl_sim_run)
 target_include_directories(wbl_sim_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(wbl_sim_run PUBLIC wbl::sim ${_wbl_sim_run_deps} PRIVATE wbl::plot wbl::build_options)
+target_link_libraries(wbl_sim_run PUBLIC wbl::sim ${_wbl_sim_run_deps} PRIVATE wbl::plot wbl::io wbl::build_options)
 target_compile_definitions(wbl_sim_run PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" WBL_VERSION="${PROJECT_VERSION}")

@@ -6,6 +6,12 @@ wbl_add_gtest(can_protocol_test SOURCES protocol_test.cpp dbc_test.cpp monitor_t
               mutation_fuzz_test.cpp LIBS wbl::hal_socketcan)
 target_compile_definitions(can_protocol_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+if(TARGET wbl_gateway_emu)
+  wbl_add_gtest(can_link_text_test SOURCES link_text_test.cpp LIBS wbl::gateway_emu)
+endif()
+# Every shipped scenario through the protocol on the in-memory bus (no false plausibility alarms):
+# tests/robot/robot_run_test.cpp, with the robot runner.
+
 # Real-kernel vcan tests: label vcan (excluded from the native tier; tools/ci/tiers/20-vcan.sh runs them in UML).
 wbl_add_gtest(can_vcan_test SOURCES vcan_socket_test.cpp LIBS wbl::hal_socketcan LABELS vcan TIMEOUT 120)
 if(TARGET wbl_robot)

@@ -8,6 +8,8 @@
 #include <memory>
 
 #include "wbl/gateway/emulator.hpp"
+#include "emulated_gateway.hpp"
+#include "wbl/gateway/link_text.hpp"
 #include "wbl/hal/socketcan/memory_bus.hpp"
 #include "wbl/protocol/link_monitor.hpp"
 #include "wbl/robot/robot_run.hpp"
@@ -18,30 +20,7 @@ namespace {
 
 using namespace wbl;
 namespace sc = hal::socketcan;
-
-/// The controller's end of the bus: while the client waits for a frame, the emulator takes its turn (drains the
-/// bus, steps the plant on an ARM_CMD, answers with the state frames). One thread, fully deterministic.
-class EmulatedGateway final : public sc::CanTransport {
- public:
-  EmulatedGateway(sc::MemoryEndpoint& ep, gateway::Emulator& emu) noexcept : ep_(ep), emu_(emu) {}
-  Status send(const protocol::CanFrame& f) noexcept override { return ep_.send(f); }
-  Status receive(sc::RxFrame* out, std::size_t cap, std::size_t& n) noexcept override {
-    return ep_.receive(out, cap, n);
-  }
-  Status wait_readable(std::uint32_t) noexcept override {
-    if (ep_.pending() == 0) {
-      if (!emu_.lockstep_cycle(0) && !sent_first_) emu_.send_state_now();  // the first state, after the CLEAR
-      sent_first_ = true;
-    }
-    return ep_.pending() > 0 ? Status::kOk : Status::kTimeout;
-  }
-  const sc::TransportStats& stats() const noexcept override { return ep_.stats(); }
-
- private:
-  sc::MemoryEndpoint& ep_;
-  gateway::Emulator& emu_;
-  bool sent_first_ = false;
-};
+using wbl::test::EmulatedGateway;
 
 sim::Scenario scenario(const char* name) {
   const auto r = sim::load_scenario(std::string(WBL_SOURCE_DIR) + "/host/data/scenarios/" + name + ".scn");
@@ -112,5 +91,48 @@ TEST(RobotRun, LockStepOverTheGatewayProtocolReachesTheSameTargetsAndGraspsAtThe
   EXPECT_TRUE(plant.object.placed);
   EXPECT_LT((plant.object.position - s_ref.object_final).norm(), 5e-3);
 }
+
+/// Every shipped scenario through the protocol: with the plausibility checks on at both ends, a genuine closed loop
+/// (reaching, grasps, base stops, 30 s runs) raises no fault and refuses nothing.
+class ShippedOverTheGateway : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ShippedOverTheGateway, GenuineClosedLoopRaisesNoPlausibilityFaultAtEitherEnd) {
+  const sim::Scenario sc = scenario(GetParam());
+  auto model = std::make_unique<sim::run::ModelData>();
+  std::string err;
+  ASSERT_TRUE(sim::run::load_model(sim::run::default_model_path(), *model, &err)) << err;
+  auto bus = std::make_unique<sc::MemoryBus>();
+  auto emu = std::make_unique<gateway::Emulator>(bus->endpoint(0));
+  auto ecfg = std::make_unique<gateway::EmulatorConfig>();
+  ecfg->apply_scenario(sc);
+  ecfg->lockstep = true;
+  ASSERT_EQ(emu->configure(*ecfg), Status::kOk);
+  EmulatedGateway link(bus->endpoint(1), *emu);
+  auto run = std::make_unique<robot::RobotRun>();
+  robot::RobotRunOptions opt;
+  opt.iface = "memory";
+  opt.lockstep = true;
+  opt.transport = &link;
+  opt.keep_log = false;
+  ASSERT_TRUE(run->setup(sc, *model, opt, &err)) << err;
+  (void)run->run();
+  const gateway::EmulatorSummary plant = emu->summary();
+  const auto& ls = run->client().monitor().stats();
+  std::printf("%s: controller: %u ARM_STATE, implausible %u, conflicting %u, repeated %u, faults %s; gateway: %u "
+              "ARM_CMD, implausible %u, conflicting %u, latch %s\n",
+              GetParam(), ls.arm_frames, ls.implausible, ls.conflicting, ls.repeated,
+              gateway::describe_link_faults(run->link_faults()).c_str(), plant.gateway.arm_cmds,
+              plant.gateway.implausible, plant.gateway.conflicting,
+              gateway::describe_latch_reasons(plant.latch_reason).c_str());
+  EXPECT_EQ(run->link_faults(), protocol::link_fault::kOperator) << "only the end-of-run stop";
+  EXPECT_EQ(ls.implausible, 0u);
+  EXPECT_EQ(ls.conflicting, 0u);
+  EXPECT_EQ(plant.gateway.implausible, 0u);
+  EXPECT_EQ(plant.gateway.conflicting, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, ShippedOverTheGateway,
+                         ::testing::Values("ablation_with", "ablation_without", "reactive_pick_and_place",
+                                           "reactive_reaching"));
 
 }  // namespace

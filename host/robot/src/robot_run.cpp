@@ -189,5 +189,6 @@ const rt::RunStats& RobotRun::loop_stats() const noexcept { return impl_->loop.s
 const rt::ControlTickStats& RobotRun::tick_stats() const noexcept { return impl_->body->stats(); }
 std::string RobotRun::link_summary() const { return gateway::describe(*impl_->can); }
 std::uint16_t RobotRun::link_faults() const noexcept { return impl_->can->client->faults(); }
+const hal::socketcan::GatewayClient& RobotRun::client() const noexcept { return *impl_->can->client; }
 
 }  // namespace wbl::robot

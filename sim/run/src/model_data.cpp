@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <vector>
 
 #include <cstdio>
 
+#include "wbl/io/file_io.hpp"
 #include "wbl/model/model.hpp"
+#include "wbl/model/model_format.hpp"
 #include "wbl/skill/skill_file.hpp"
 
 #ifndef WBL_SOURCE_DIR
@@ -18,12 +18,9 @@
 namespace wbl::sim::run {
 
 bool load_model(const std::string& path, ModelData& out, std::string* error) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    if (error) *error = path + ": cannot open the model file";
-    return false;
-  }
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  // Regular files only, at most kMaxHostFileBytes: a directory, /dev/zero or a FIFO is refused, never read.
+  std::vector<std::uint8_t> bytes;
+  if (!io::read_file(path, model::format::kMaxHostFileBytes, bytes, error, "model file")) return false;
   auto image = std::make_unique<model::ModelImage>();
   model::ModelError me;
   const Status st = model::parse_model(bytes.data(), bytes.size(), *image, &me);
@@ -43,6 +40,11 @@ bool load_model(const std::string& path, ModelData& out, std::string* error) {
       }
       msg += ", offset ";
       msg += std::to_string(me.offset);
+      if (me.expected != 0.0 || me.found != 0.0) {
+        char b[96];
+        std::snprintf(b, sizeof b, ", bound %g, found %g", me.expected, me.found);
+        msg += b;
+      }
       msg += ')';
       *error = msg;
     }
@@ -62,12 +64,9 @@ bool load_model(const std::string& path, ModelData& out, std::string* error) {
 }
 
 bool load_skill(const std::string& path, skill::SkillConfig& out, std::string* error) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
-    if (error) *error = path + ": cannot open the skill file";
-    return false;
-  }
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  // Regular files only, with a cap: a skill file is 1 KiB.
+  std::vector<std::uint8_t> bytes;
+  if (!io::read_file(path, 64 * 1024, bytes, error, "skill file")) return false;
   skill::SkillError se;
   const Status st = skill::parse_skill(bytes.data(), bytes.size(), out, &se);
   if (!ok(st)) {

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "wbl/hal/socketcan/can_transport.hpp"
+#include "wbl/hal/socketcan/gateway_client.hpp"
 #include "wbl/rt/control_tick.hpp"
 #include "wbl/rt/loop_runner.hpp"
 #include "wbl/sim/run/model_data.hpp"
@@ -60,6 +61,8 @@ class RobotRun final : public rt::TickObserver {
   /// One line about the CAN link (frames, losses, faults by name).
   [[nodiscard]] std::string link_summary() const;
   [[nodiscard]] std::uint16_t link_faults() const noexcept;
+  /// The controller's end of the link (its monitor's statistics).
+  [[nodiscard]] const hal::socketcan::GatewayClient& client() const noexcept;
 
   void on_tick(const rt::TickInfo& info, const skill::SkillInput& in, const skill::SkillOutput& out) noexcept override;
 
