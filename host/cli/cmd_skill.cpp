@@ -36,7 +36,10 @@ std::string describe(const skill::SkillConfig& c) {
     void operator()(const skill::FieldSpec& f, const double& v) { line(f, num(v)); }
     void operator()(const skill::FieldSpec& f, const ArmVec& v) {
       std::string s;
-      for (int j = 0; j < kArmDof; ++j) s += (j ? " " : "") + num(v[j]);
+      for (int j = 0; j < kArmDof; ++j) {
+        if (j > 0) s += ' ';
+        s += num(v[j]);
+      }
       line(f, s);
     }
     void obstacles(const world::ObstacleMap& m) {

@@ -107,7 +107,7 @@ bool parse_move(Ctx& c, const std::vector<std::string>& w, ScenarioMove& m) {
 }
 
 bool parse_box(Ctx& c, const std::string& key, const std::vector<std::string>& w, Scenario& s) {
-  double v[5];
+  double v[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
   if (!parse_numbers(c, key, w, 0, 5, v)) return false;
   if (w.size() != 5) return c.fail(key, "expected <x_min> <x_max> <y_min> <y_max> <top> (5 numbers)");
   if (s.obstacles.count >= kObstacleCapacity) {
@@ -467,7 +467,10 @@ std::vector<std::string> describe_differences(const skill::SkillConfig& config, 
     void operator()(const skill::FieldSpec& f, const double& x) { v.emplace_back(f.key, num(x)); }
     void operator()(const skill::FieldSpec& f, const ArmVec& x) {
       std::string s;
-      for (int j = 0; j < kArmDof; ++j) s += (j ? " " : "") + num(x[j]);
+      for (int j = 0; j < kArmDof; ++j) {
+        if (j > 0) s += ' ';
+        s += num(x[j]);
+      }
       v.emplace_back(f.key, s);
     }
     void obstacles(const world::ObstacleMap&) {}

@@ -54,6 +54,15 @@ struct KinematicPlant {
   }
 };
 
+/// A reference that holds still: EE at `ee` (velocity 0), base pose `base`.
+inline ReferenceSample static_reference(const Vec3& ee, const BaseVec& base) {
+  ReferenceSample r;
+  r.ee_position = ee;
+  r.ee_velocity.setZero();
+  r.base_pose = base;
+  return r;
+}
+
 /// Default start: base at the origin, arm in the ready pose.
 inline JointVec start_configuration() {
   JointVec q;
@@ -67,5 +76,24 @@ inline kinematics::Pose ee_pose(const JointVec& q, const control::ControllerConf
   kinematics::pose(c.mount, q, c.ee_tip, p);
   return p;
 }
+
+/// A configured and reset controller on a kinematic plant at `q0`; tick() runs one step and integrates the plant.
+struct ClosedLoop {
+  explicit ClosedLoop(const control::ControllerConfig& cfg = {}, const JointVec& q0 = start_configuration()) {
+    configured = ctrl.configure(cfg);
+    plant.q = q0;
+    reset = ctrl.reset(plant.base_state(), plant.arm_state());
+  }
+  Status tick(const ReferenceSample& ref) {
+    const Status s = ctrl.step(plant.input(ref), out);
+    plant.apply(out, ctrl.config().dt);
+    return s;
+  }
+  control::Controller ctrl;
+  KinematicPlant plant;
+  control::ControllerOutput out;
+  Status configured = Status::kNotInitialized;  ///< what configure() returned
+  Status reset = Status::kNotInitialized;       ///< what reset() returned
+};
 
 }  // namespace wbl::test

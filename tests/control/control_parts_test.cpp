@@ -1,12 +1,15 @@
-// Building blocks of the controller: the SO(3) log for the orientation error and the merged per-joint box.
+// Building blocks of the controller: the SO(3) log for the orientation error, the merged per-joint box and the
+// level-2 velocity target.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
 
 #include "wbl/control/joint_box.hpp"
+#include "wbl/control/level2_target.hpp"
 #include "wbl/control/rotation.hpp"
 
 namespace {
@@ -119,6 +122,73 @@ TEST(JointBox, BaseJointHasNoPositionBound) {
   const auto b = joint_box(in, 1e-3);
   EXPECT_NEAR(b.lo, 0.497, 1e-12);
   EXPECT_NEAR(b.hi, 0.503, 1e-12);
+}
+
+// ---- level-2 target ----------------------------------------------------------------------------------------------
+
+TEST(Level2Rate, IsTheLinearTargetNearTheGoalAndNeverFasterThanTheBrakingCurve) {
+  std::mt19937_64 rng(kSeed + 1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  constexpr double dt = 1e-3;
+  int linear = 0, braking = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double e = (u(rng) < 0.5 ? -1.0 : 1.0) * std::pow(10.0, -7.0 + 8.0 * u(rng));  // 1e-7 .. 10
+    const double gain = std::pow(10.0, -1.0 + 4.0 * u(rng));   // 0.1 .. 1000 / s
+    const double decel = std::pow(10.0, -1.0 + 3.0 * u(rng));  // 0.1 .. 100
+    const double v = wbl::control::brake_aware_rate(e, gain, decel, dt);
+    const double speed = std::fabs(v);
+    ASSERT_EQ(std::signbit(v), std::signbit(e));
+    ASSERT_LE(speed, gain * std::fabs(e) * (1 + 1e-15));
+    // One step at v, then a stop at `decel` ends at the goal or before it.
+    ASSERT_LE(speed * dt + speed * speed / (2 * decel), std::fabs(e) * (1 + 1e-12));
+    // ... and it is one of the two, whichever is smaller.
+    const bool is_linear = std::fabs(speed - gain * std::fabs(e)) <= 1e-12 * speed;
+    linear += is_linear ? 1 : 0;
+    braking += is_linear ? 0 : 1;
+  }
+  std::printf("linear %d, on the braking curve %d\n", linear, braking);
+  EXPECT_GT(linear, 1000);
+  EXPECT_GT(braking, 1000);
+  EXPECT_EQ(wbl::control::brake_aware_rate(0.0, 2.0, 3.0, dt), 0.0);
+  // With gain 1/dt and an error far below decel dt^2 (3e-6 here) it is about eq. 7's e / dt.
+  EXPECT_NEAR(wbl::control::brake_aware_rate(1e-9, 1.0 / dt, 3.0, dt), 1e-9 / dt, 1e-3 * 1e-9 / dt);
+}
+
+// One coordinate under the acceleration box, commanded toward a goal 1 rad away from rest. Returns the overshoot
+// past the goal and the error left after 20 s.
+struct Approach {
+  double overshoot;
+  double final_error;
+};
+Approach approach(bool brake_aware, double gain) {
+  constexpr double dt = 1e-3, a = 3.0, goal = 1.0;
+  double q = 0.0, dq = 0.0, q_max = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    const double e = goal - q;
+    const double target = brake_aware ? wbl::control::brake_aware_rate(e, gain, a, dt) : e / dt;
+    dq = std::clamp(target, dq - a * dt, dq + a * dt);  // the acceleration box
+    q += dq * dt;
+    q_max = std::max(q_max, q);
+  }
+  return {q_max - goal, std::fabs(q - goal)};
+}
+
+TEST(Level2Rate, ReachesItsGoalUnderTheAccelerationLimitWithoutOvershootWhereEq7Overshoots) {
+  // The one-step target (e / dt) arrives at speed, overshoots by about the braking distance and, even for this single
+  // coordinate, is still swinging 20 s later; the brake-aware target stops at the goal.
+  const Approach one_step = approach(false, 0.0);
+  const Approach fast = approach(true, 1000.0);  // min(e / dt, braking curve)
+  const Approach slow = approach(true, 2.0);
+  std::printf("1 rad move at 3 rad/s^2: overshoot / error after 20 s: e / dt %.3f / %.3f rad, brake-aware K = 1/dt "
+              "%.1e / %.1e, K = 2 %.1e / %.1e\n",
+              one_step.overshoot, one_step.final_error, fast.overshoot, fast.final_error, slow.overshoot,
+              slow.final_error);
+  EXPECT_GT(one_step.overshoot, 0.1);
+  EXPECT_GT(one_step.final_error, 0.01);
+  EXPECT_LE(fast.overshoot, 1e-12);
+  EXPECT_LE(slow.overshoot, 1e-12);
+  EXPECT_LT(fast.final_error, 1e-9);
+  EXPECT_LT(slow.final_error, 1e-9);
 }
 
 }  // namespace

@@ -31,29 +31,15 @@ namespace kin = wbl::kinematics;
 constexpr std::uint64_t kSeed = 0x5EED'C7A1'0200ULL;
 constexpr double kDt = wbl::kControlPeriodS;
 
-ReferenceSample static_reference(const Vec3& ee, const BaseVec& base) {
-  ReferenceSample r;
-  r.ee_position = ee;
-  r.ee_velocity.setZero();
-  r.base_pose = base;
-  return r;
-}
+using wbl::test::static_reference;
 
 // Configured + reset controller on a plant at `q0`.
-struct Loop {
-  explicit Loop(const ControllerConfig& cfg = {}, const JointVec& q0 = wbl::test::start_configuration()) {
-    EXPECT_EQ(ctrl.configure(cfg), Status::kOk);
-    plant.q = q0;
-    EXPECT_EQ(ctrl.reset(plant.base_state(), plant.arm_state()), Status::kOk);
+struct Loop : wbl::test::ClosedLoop {
+  explicit Loop(const ControllerConfig& cfg = {}, const JointVec& q0 = wbl::test::start_configuration())
+      : ClosedLoop(cfg, q0) {
+    EXPECT_EQ(configured, Status::kOk);
+    EXPECT_EQ(reset, Status::kOk);
   }
-  Status tick(const ReferenceSample& ref) {
-    const Status s = ctrl.step(plant.input(ref), out);
-    plant.apply(out, ctrl.config().dt);
-    return s;
-  }
-  Controller ctrl;
-  KinematicPlant plant;
-  ControllerOutput out;
 };
 
 double ee_orientation_error(const JointVec& q) {
@@ -218,16 +204,13 @@ TEST(Controller, WithoutBaseTrackingYawStaysConstantWithItFollowsTheYawReference
 }
 
 TEST(Controller, HigherBaseTrackingWeightBringsTheBaseCloserToItsReferenceAtTheSameEeError) {
-  // Level 2 is a weighted least-squares compromise between H_b and H_a; level 1 does not see the weight. The
-  // acceleration limits are 10x the Panda's here: at the real limits the one-step level-2 targets (eq. 7) overshoot
-  // and the base and arm keep trading places in the nullspace of the pinned EE without settling (a limit cycle of
-  // ~0.1-0.3 rad in yaw, period 4-8 s, found when this test's 6 s snapshot flipped; README "Known limitations").
-  // With the headroom the loop settles to the unique compromise, which is what this test is about.
+  // Level 2 is a weighted least-squares compromise between H_b and H_a; level 1 does not see the weight. (With the
+  // paper's one-step targets, eq. 7, this loop does not settle at the Panda's acceleration limits: the base and the
+  // arm keep trading places in the nullspace of the pinned EE; level2_target_test.cpp. The default brake-aware
+  // targets settle at the compromise.)
   auto run = [](double w, double& base_err, double& ee_err) {
     ControllerConfig cfg;
     cfg.base_tracking_weight = w;
-    cfg.limits.ddq_max *= 10.0;
-    cfg.limits.ddq_min *= 10.0;
     Loop loop(cfg);
     const Vec3 target = wbl::test::ee_pose(loop.plant.q).position + Vec3(0.2, 0.1, 0.0);
     for (int k = 0; k < 8000; ++k) EXPECT_EQ(loop.tick(static_reference(target, BaseVec(0.2, 0.1, 0.5))), Status::kOk);
@@ -562,6 +545,12 @@ TEST(ControllerConfig, RefusesInconsistentLimitsBadGainsAndNan) {
   expect_refused("negative link mass", [](ControllerConfig& c) { c.gravity.links[0].mass = -1.0; });
   expect_refused("base tracking weight 0", [](ControllerConfig& c) { c.base_tracking_weight = 0.0; });
   expect_refused("posture weight NaN", [](ControllerConfig& c) { c.posture_weight = NAN; });
+  expect_refused("level-2 gain 0", [](ControllerConfig& c) { c.level2_gain = 0.0; });
+  expect_refused("level-2 gain above 1/dt", [](ControllerConfig& c) { c.level2_gain = 1.01 / c.dt; });
+  expect_refused("level-2 gain NaN", [](ControllerConfig& c) { c.level2_gain = NAN; });
+  expect_refused("unknown level-2 target", [](ControllerConfig& c) {
+    c.level2_target = static_cast<wbl::control::Level2Target>(7);
+  });
   expect_refused("resync threshold 0", [](ControllerConfig& c) { c.resync_arm = 0.0; });
   expect_refused("hqp max_iterations 0", [](ControllerConfig& c) { c.hqp.max_iterations = 0; });
   std::printf("%d bad configurations refused\n", refused);
@@ -579,6 +568,10 @@ TEST(ControllerConfig, DefaultsAreThePapersValues) {
   EXPECT_EQ(c.dt, 1e-3);
   EXPECT_EQ(c.mount.x, 0.3875);
   EXPECT_TRUE(c.base_tracking);
+  EXPECT_EQ(c.base_tracking_weight, 1.0);  // H_b = 1
+  EXPECT_EQ(c.posture_weight, 1.0);        // H_a = 1
+  // A documented deviation: brake-aware level-2 targets instead of eq. 7's one-step ones (Level2Target::kOneStep).
+  EXPECT_EQ(c.level2_target, wbl::control::Level2Target::kBrakeAware);
   // Fixed EE orientation: the hand TCP at the ready pose with yaw 0: gripper pointing down.
   EXPECT_NEAR(c.ee_rotation(2, 2), -1.0, 1e-12);
   EXPECT_NEAR(c.limits.dq_max[2], 3.0, 0.0);

@@ -146,8 +146,8 @@ TEST(Ablation, WithoutBaseTrackingTheYawStaysNearlyConstantWhileWithFollowsTheLe
               "range %.4f rad, yaw RMSE %.3f rad\n",
               w.learned_yaw_range, w.base_yaw_range, w.rmse_base[2], wo.base_yaw_range, wo.rmse_base[2]);
   EXPECT_GT(w.learned_yaw_range, 0.5);                     // the demonstration turns (~1 rad)
-  // without: "the mobile base was never rotated" -- below 0.1 rad against the learned turn of ~1.2 rad (0.054 rad
-  // measured with the CLIK velocity feed-forward, 0.017 rad without it).
+  // without: "the mobile base was never rotated" -- below 0.1 rad against the learned turn of ~1.2 rad (0.009 rad
+  // measured with the brake-aware level 2, 0.034 rad with the paper's one-step eq. 7 targets).
   EXPECT_LT(wo.base_yaw_range, 0.1);
   EXPECT_GT(w.base_yaw_range, 0.8 * w.learned_yaw_range);  // with: it turns like the demonstration
   EXPECT_LT(w.rmse_base[2], 0.5 * wo.rmse_base[2]);
@@ -158,8 +158,10 @@ TEST(Ablation, WithoutBaseTrackingTheYawStaysNearlyConstantWhileWithFollowsTheLe
   }
 }
 
-TEST(Ablation, EveryCheckPassesButTheKnownTableContactOfTheWithCase) {
-  expect_verdict("ablation_with", kTouchesTheTable);
+TEST(Ablation, EveryCheckPassesInBothCases) {
+  // With the brake-aware level 2 the "with" case no longer corners into the table (it did for 266 ticks with the
+  // paper's one-step eq. 7 targets, whose yaw kept swinging around the learned one).
+  expect_verdict("ablation_with", {});
   expect_verdict("ablation_without", {});
 }
 

@@ -188,7 +188,9 @@ TEST(Simulator, TheGripperTakesTheObjectWhenItClosesNearItAndLetsGoWhereItOpens)
     (void)s.arm_io().write(a);
     (void)s.base_io().write(base_cmd(s.clock().now_us(), k < 2000 ? 0.05 : 0.0, 0.0, 0.0));
     s.step();
-    if (k == 10) EXPECT_TRUE(s.object().grasped);
+    if (k == 10) {
+      EXPECT_TRUE(s.object().grasped);
+    }
   }
   EXPECT_GE(s.object().grasp_time, 0.0);
   EXPECT_TRUE(s.object().placed);

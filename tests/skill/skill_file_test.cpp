@@ -219,7 +219,9 @@ TEST(SkillFile, ContentErrorsBehindAValidCrcNameTheFieldAndTheAllowedRange) {
     EXPECT_EQ(e.problem, c.problem) << c.key;
     EXPECT_STREQ(e.field, c.key);
     EXPECT_EQ(out.time_rate, 0.123) << c.key;
-    if (c.problem == SkillProblem::kOutOfRange) EXPECT_LT(e.min, e.max) << "the allowed range is reported";
+    if (c.problem == SkillProblem::kOutOfRange) {
+      EXPECT_LT(e.min, e.max) << "the allowed range is reported";
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "wbl/control/joint_box.hpp"
+#include "wbl/control/level2_target.hpp"
 #include "wbl/control/rotation.hpp"
 #include "wbl/eigen_guard.hpp"
 #include "wbl/kinematics/mobile_base.hpp"
@@ -116,6 +117,10 @@ Status Controller::configure(const ControllerConfig& c) noexcept {
   }
   if (!ok(dynamics::validate(c.gravity))) return Status::kInvalidConfig;
   if (!finite_positive(c.base_tracking_weight) || !finite_positive(c.posture_weight)) return Status::kInvalidConfig;
+  if (c.level2_target != Level2Target::kBrakeAware && c.level2_target != Level2Target::kOneStep) {
+    return Status::kInvalidConfig;
+  }
+  if (!(finite_positive(c.level2_gain) && c.level2_gain * c.dt <= 1.0)) return Status::kInvalidConfig;
   if (!finite_positive(c.resync_arm) || !finite_positive(c.resync_base_pos) || !finite_positive(c.resync_base_yaw)) {
     return Status::kInvalidConfig;
   }
@@ -144,6 +149,7 @@ Status Controller::reset(const hal::BaseState& base, const hal::ArmState& arm) n
   resynchronize(base, arm);
   dq_star_.setZero();
   filter_primed_ = false;
+  base_reference_primed_ = false;
   solver_.reset_warm_start();
   last_good_arm_q_ = arm_vec(arm.q);
   have_good_arm_q_ = true;
@@ -251,6 +257,7 @@ Status Controller::step_impl(const ControllerInput& in, ControllerOutput& out) n
     resynchronize(in.base, in.arm);
     dq_star_.setZero();
     filter_primed_ = false;
+    base_reference_primed_ = false;
     solver_.reset_warm_start();
     resync_pending_ = false;
     f.resynchronized = true;
@@ -293,25 +300,48 @@ Status Controller::step_impl(const ControllerInput& in, ControllerOutput& out) n
   l1.a = jac;
   l1.b = v1;
 
-  // Level 2 (eq. 7 divided by dt: same minimiser, better scaled): H_b (base) + H_a (arm posture) toward targets.
+  // Level 2: H_b (base) + H_a (arm posture) toward their goals, eq. 7 divided by dt (same minimiser, better scaled)
+  // or the brake-aware target (level2_target.hpp).
   auto& l2 = problem_.level<1>();
   l2.a.setZero();
   l2.b.setZero();
+  const JointLimits& bl = box_limits_;
+  const bool one_step = c.level2_target == Level2Target::kOneStep;
+  // Weighted velocity target (row i of b) of coordinate i for the row weight w, the error e (goal - q*) and the
+  // goal's own rate.
+  auto level2_row = [&](int i, double w, double e, double goal_rate) noexcept {
+    if (one_step) return w * e / dt;
+    const double decel = (e > 0.0) ? -bl.ddq_min.coeff(i) : bl.ddq_max.coeff(i);  // braking toward the goal
+    return w * (goal_rate + brake_aware_rate(e, c.level2_gain, decel, dt));
+  };
+  // The base reference's rate (finite difference over one tick, within the velocity limits): with it the base
+  // follows a moving reference without the lag v / K of a pure first-order approach. Eq. 7 has it implicitly
+  // (its e / dt contains the reference's step). 0 on the first tick after reset() or a safe stop.
+  BaseVec base_goal_rate = BaseVec::Zero();
+  if (base_reference_primed_) {
+    base_goal_rate = in.reference.base_pose - last_base_reference_;
+    base_goal_rate.coeffRef(2) = wrap_angle(base_goal_rate.coeff(2));
+    base_goal_rate = (base_goal_rate / dt).cwiseMax(bl.dq_min.head<kBaseDof>()).cwiseMin(bl.dq_max.head<kBaseDof>());
+  }
+  last_base_reference_ = in.reference.base_pose;
+  base_reference_primed_ = true;
   if (c.base_tracking) {
     const double w = c.base_tracking_weight;
-    for (int i = 0; i < kBaseDof; ++i) l2.a.coeffRef(i, i) = w;
-    l2.b.coeffRef(0) = w * (in.reference.base_pose.coeff(0) - q_star_.coeff(0)) / dt;
-    l2.b.coeffRef(1) = w * (in.reference.base_pose.coeff(1) - q_star_.coeff(1)) / dt;
-    l2.b.coeffRef(2) = w * wrap_angle(in.reference.base_pose.coeff(2) - q_star_.coeff(2)) / dt;
+    for (int i = 0; i < kBaseDof; ++i) {
+      double e = in.reference.base_pose.coeff(i) - q_star_.coeff(i);
+      if (i == 2) e = wrap_angle(e);
+      l2.a.coeffRef(i, i) = w;
+      l2.b.coeffRef(i) = level2_row(i, w, e, base_goal_rate.coeff(i));
+    }
   }
   for (int i = 0; i < kArmDof; ++i) {
     const double w = c.posture_weight;
-    l2.a.coeffRef(kBaseDof + i, kBaseDof + i) = w;
-    l2.b.coeffRef(kBaseDof + i) = w * (c.q_posture.coeff(i) - q_star_.coeff(kBaseDof + i)) / dt;
+    const int j = kBaseDof + i;
+    l2.a.coeffRef(j, j) = w;
+    l2.b.coeffRef(j) = level2_row(j, w, c.q_posture.coeff(i) - q_star_.coeff(j), 0.0);
   }
 
   // Box: acceleration > velocity > position (arm), per joint; velocity and acceleration with the limit margin.
-  const JointLimits& bl = box_limits_;
   for (int i = 0; i < kDof; ++i) {
     JointBoxInput bi{};
     bi.dq_prev = dq_star_.coeff(i);

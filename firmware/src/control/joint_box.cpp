@@ -10,13 +10,6 @@ namespace {
 // arithmetic, see joint_box()).
 constexpr double kConflictTolerance = 1e-12;
 
-// Fastest speed toward a limit at distance d >= 0 that can still be braked at acceleration a > 0 after this step:
-// v dt + v^2 / (2 a) <= d  <=>  v <= -a dt + sqrt(a^2 dt^2 + 2 a d).
-inline double brake_speed(double d, double a, double dt) noexcept {
-  if (d <= 0.0) return d / dt;  // already at/over the limit: the one-step bound (move back)
-  return -a * dt + std::sqrt(a * a * dt * dt + 2.0 * a * d);
-}
-
 // Intersects [lo, hi] (the higher-priority set) with [lo2, hi2]; if they do not overlap, collapses to the point of
 // [lo, hi] nearest to [lo2, hi2].
 inline void intersect(double& lo, double& hi, double lo2, double hi2, bool& conflict) noexcept {
@@ -34,6 +27,12 @@ inline void intersect(double& lo, double& hi, double lo2, double hi2, bool& conf
 }
 
 }  // namespace
+
+// v dt + v^2 / (2 a) <= d  <=>  v <= -a dt + sqrt(a^2 dt^2 + 2 a d).
+double brake_speed(double d, double decel, double dt) noexcept {
+  if (d <= 0.0) return d / dt;  // already at/over the point: the one-step value (move back)
+  return -decel * dt + std::sqrt(decel * decel * dt * dt + 2.0 * decel * d);
+}
 
 JointBox joint_box(const JointBoxInput& in, double dt) noexcept {
   JointBox box{in.dq_prev + in.ddq_min * dt, in.dq_prev + in.ddq_max * dt, false};

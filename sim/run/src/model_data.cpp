@@ -71,11 +71,11 @@ bool load_skill(const std::string& path, skill::SkillConfig& out, std::string* e
   const Status st = skill::parse_skill(bytes.data(), bytes.size(), out, &se);
   if (!ok(st)) {
     if (error) {
-      char buf[160];
+      char index[24] = "";
+      if (se.index >= 0) std::snprintf(index, sizeof index, "[%d]", static_cast<int>(se.index));
+      char buf[192];
       std::snprintf(buf, sizeof buf, " (%s, field %s%s, offset %zu, found %g, allowed [%g, %g])",
-                    skill::to_string(se.problem), se.field,
-                    se.index >= 0 ? ("[" + std::to_string(se.index) + "]").c_str() : "", se.offset, se.found, se.min,
-                    se.max);
+                    skill::to_string(se.problem), se.field, index, se.offset, se.found, se.min, se.max);
       *error = path + ": " + to_string(st) + buf;
     }
     return false;

@@ -9,8 +9,19 @@
 ///  2. FK + 6x10 Jacobian at the measured q (wbl/kinematics);
 ///  3. level 1 (eq. 5): J dq = Kv (xd_d - xd_a) + Kp (x_d - x_a), 6-D: EE position toward x_d, EE orientation
 ///     toward the fixed config.ee_rotation (angular velocity target 0);
-///  4. level 2 (eq. 7, divided by dt): dq_b = (q_b,d - q_b*)/dt (yaw error wrapped; zero rows when base tracking is
-///     off: the paper's "without" ablation) and dq_a = (q_a,init - q_a*)/dt;
+///  4. level 2: base rows toward q_b,d (yaw error wrapped; zero rows when base tracking is off: the paper's
+///     "without" ablation) and arm posture rows toward q_a,init, weighted. Velocity targets (level2_target.hpp):
+///     by default brake-aware, v = v_goal + sign(e) min(K |e|, brake speed), e = goal - q*, v_goal the base
+///     reference's rate (0 for the posture); with Level2Target::kOneStep the paper's eq. 7 divided by dt, e / dt.
+///     Deviation from eq. 7, and why: e / dt asks every period to cover the whole remaining error in that period.
+///     Under the acceleration limits the joints arrive at speed and overshoot, and with the EE held by level 1 the
+///     base and the arm share the EE's nullspace, so they keep trading places: in a closed-loop kinematic run with
+///     the EE held and the base goal turned 0.3-0.8 rad, the yaw swings +-0.16-0.71 rad with a period of 1.2-2.7 s
+///     and never settles (weights 1:1 and 10:1). The brake-aware target with the same gain K on every row
+///     keeps eq. 7's rest point (the minimiser of eq. 6 on the held EE's manifold) and reaches it as exp(-K t)
+///     without overshoot: within 0.02 rad of it in under 2.1 s, then still (tests/control/level2_target_test.cpp).
+///     A target that is e / dt capped only by the braking curve (K = 1/dt) also settles, but elsewhere: its square
+///     root weights the rows unequally (yaw 0.11 rad instead of eq. 6's 0.31 rad for a 0.5 rad turn with 1:1);
 ///  5. one box per joint: arm position over one step (q_a* + dq dt in [q_min, q_max], optionally brake-aware),
 ///     velocity limits, acceleration limits relative to the previous dq*; conflicts resolved by priority
 ///     (acceleration > velocity > position) to the nearest feasible value and flagged;
@@ -54,7 +65,18 @@ struct JointLimits {
   [[nodiscard]] static JointLimits panda_on_mobile_base() noexcept;
 };
 
-/// Controller configuration. Defaults = the paper's values (§3.2.1). Validated once by Controller::configure().
+/// Level-2 velocity target of each coordinate from its error e = goal - q* (wbl/control/level2_target.hpp).
+enum class Level2Target : std::uint8_t {
+  /// Default, a deviation from the paper: v = v_goal + sign(e) min(K |e|, brake speed within the acceleration limit),
+  /// v_goal = the base reference's rate (0 for the posture rows). Settles at eq. 7's rest point without overshoot.
+  kBrakeAware = 0,
+  /// The paper's eq. 7 divided by dt: v = e / dt (the whole error in one period). With a held EE and a base goal
+  /// the arm must compensate, it overshoots under the acceleration limits and does not settle (a limit cycle).
+  kOneStep,
+};
+
+/// Controller configuration. Defaults = the paper's values (§3.2.1) except where a field says otherwise.
+/// Validated once by Controller::configure().
 struct ControllerConfig {
   double dt = kControlPeriodS;  ///< [s] control period, (0, 0.1]
   kinematics::MountConfig mount{};
@@ -78,6 +100,13 @@ struct ControllerConfig {
   /// keeps the base closer to the learned pose at the price of arm posture (level 1 is unaffected).
   double base_tracking_weight = 1.0;
   double posture_weight = 1.0;
+  /// How level 2 turns its position errors into velocity targets (see Level2Target). Default: brake-aware.
+  Level2Target level2_target = Level2Target::kBrakeAware;
+  /// [1/s] gain K of the brake-aware target (time constant 1/K of the approach to the level-2 rest point),
+  /// (0, 1/dt]. With K = 2 the approach is linear (and the rest point exactly eq. 7's) for errors up to
+  /// 2 decel / K^2: 1.5 rad of base yaw, 1.05 m of base position, >= 3.7 rad on the arm joints; beyond that the
+  /// braking curve caps it.
+  double level2_gain = 2.0;
 
   JointLimits limits = JointLimits::panda_on_mobile_base();
   /// true: the position bound also leaves room to brake at the acceleration limit
@@ -206,6 +235,8 @@ class Controller {
   JointVec dq_star_ = JointVec::Zero();
   TaskVec ee_velocity_filtered_ = TaskVec::Zero();
   bool filter_primed_ = false;
+  BaseVec last_base_reference_ = BaseVec::Zero();  ///< q_b,d of the previous tick (its rate is the feed-forward)
+  bool base_reference_primed_ = false;
   ArmVec last_good_arm_q_ = ArmVec::Zero();
   bool have_good_arm_q_ = false;
   hqp::WholeBodyHqp solver_{};

@@ -28,4 +28,10 @@ struct JointBox {
 /// Computes the box for one joint over one step of length dt.
 [[nodiscard]] JointBox joint_box(const JointBoxInput& in, double dt) noexcept;
 
+/// Fastest speed toward a point at distance d [rad | m] from which the joint, after this step of length dt [s], can
+/// still stop at the point decelerating at `decel` > 0 [rad/s^2 | m/s^2]: the largest v with v dt + v^2 / (2 decel)
+/// <= d, i.e. -decel dt + sqrt(decel^2 dt^2 + 2 decel d). About d / dt for d << decel dt^2 and sqrt(2 decel d) for
+/// d >> decel dt^2. For d <= 0 (at or past the point): d / dt (the one-step value, moving back).
+[[nodiscard]] double brake_speed(double d, double decel, double dt) noexcept;
+
 }  // namespace wbl::control
