@@ -31,12 +31,19 @@ struct SkillConfig {
   double time_rate = 1.0;
 
   // ---- KMP kernels (eq. 3/4); 0 = the learned model's value ------------------------------------------------------
-  double tkmp_length_scale = 0.0;  ///< [s]
-  double mkmp_length_scale = 0.0;  ///< [m]
+  // The learned model's kernels fit the demonstrations (T-KMP 0.5 s, M-KMP 0.1 m in the shipped model), but an
+  // inserted via-point then bends the reference within +-1 s of it (EE peaks of ~2 m/s for a 0.6 m displacement),
+  // and an M-KMP query 0.5 m off the demonstrations falls back to the prior's constant pose. The skill's defaults
+  // spread an adaptation over the approach instead (README, "What the shipped scenarios give").
+  double tkmp_length_scale = 2.0;  ///< [s]
+  double mkmp_length_scale = 0.5;  ///< [m]
 
   // ---- Whole-body control (HQP, paper §2.3) ----------------------------------------------------------------------
   bool base_tracking = true;    ///< level 2 tracks the learned base pose (false: the paper's "without" ablation)
-  double base_weight = 1.0;     ///< [-] level-2 weight of the base-pose rows (paper: H_b = 1)
+  /// [-] level-2 weight of the base-pose rows (paper: H_b = 1). With 1:1 the base yaw settles half-way between the
+  /// learned yaw and what keeps the arm at its ready posture (eq. 6 trades one against the other), and at the pick
+  /// the base corners into the table; 10:1 keeps the demonstrated base motion.
+  double base_weight = 10.0;
   double posture_weight = 1.0;  ///< [-] level-2 weight of the arm-posture rows (paper: H_a = 1)
   double limit_margin = 0.01;   ///< [-] fraction of the joint velocity/acceleration limits kept in reserve
   ArmVec impedance_kp = ArmVec::Constant(20.0);  ///< [Nm/rad] eq. 8 stiffness (paper §3.2.1: 20)
