@@ -79,10 +79,6 @@ void expect_verdict(const std::string& name, const std::vector<std::string>& exp
   }
 }
 
-/// The base corners into the table (the M-KMP base pose and level 2 do not know where the table is): a failing
-/// check, not a loosened one, until the robot knows its world (the obstacle map in the controller).
-const std::vector<std::string> kTouchesTheTable = {"base footprint touching an obstacle"};
-
 void expect_targets_reached(const std::string& name, std::size_t expected_moves) {
   const Summary& s = run(name).summary;
   std::size_t moves = 0;
@@ -101,9 +97,9 @@ void expect_targets_reached(const std::string& name, std::size_t expected_moves)
   EXPECT_EQ(moves, expected_moves);
 }
 
-TEST(ReactivePickAndPlace, EveryCheckPassesButTheKnownTableContact) {
-  expect_verdict("reactive_pick_and_place", kTouchesTheTable);
-}
+// Every check, the base-contact one included: the controller's obstacle dampers keep the footprint at least
+// their security distance from the table (it cornered into it for 374-2245 ticks before they existed).
+TEST(ReactivePickAndPlace, EveryCheckPasses) { expect_verdict("reactive_pick_and_place", {}); }
 
 TEST(ReactivePickAndPlace, EeReachesBothMovedTargetsWithin2cm) { expect_targets_reached("reactive_pick_and_place", 2); }
 
@@ -135,7 +131,7 @@ TEST(ReactivePickAndPlace, ReferenceDoesNotJumpAtTheUpdates) {
   EXPECT_LT(s.max_reference_step, 1.5e-3);  // < 1.5 m/s x 1 ms
 }
 
-TEST(ReactiveReaching, EveryCheckPassesButTheKnownTableContact) { expect_verdict("reactive_reaching", kTouchesTheTable); }
+TEST(ReactiveReaching, EveryCheckPasses) { expect_verdict("reactive_reaching", {}); }
 
 TEST(ReactiveReaching, EeReachesAllFourMovedTargetsWithin2cm) { expect_targets_reached("reactive_reaching", 4); }
 
@@ -146,8 +142,8 @@ TEST(Ablation, WithoutBaseTrackingTheYawStaysNearlyConstantWhileWithFollowsTheLe
               "range %.4f rad, yaw RMSE %.3f rad\n",
               w.learned_yaw_range, w.base_yaw_range, w.rmse_base[2], wo.base_yaw_range, wo.rmse_base[2]);
   EXPECT_GT(w.learned_yaw_range, 0.5);                     // the demonstration turns (~1 rad)
-  // without: "the mobile base was never rotated" -- below 0.1 rad against the learned turn of ~1.2 rad (0.009 rad
-  // measured with the brake-aware level 2, 0.034 rad with the paper's one-step eq. 7 targets).
+  // without: "the mobile base was never rotated" -- below 0.1 rad against the learned turn of ~1.2 rad (0.034 rad
+  // measured).
   EXPECT_LT(wo.base_yaw_range, 0.1);
   EXPECT_GT(w.base_yaw_range, 0.8 * w.learned_yaw_range);  // with: it turns like the demonstration
   EXPECT_LT(w.rmse_base[2], 0.5 * wo.rmse_base[2]);

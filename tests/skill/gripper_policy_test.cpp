@@ -31,6 +31,20 @@ TEST(Gripper, ClosesAtTheClosestApproachIfTheEePassesBeforeTheViaTime) {
   EXPECT_TRUE(g.tick(target + Vec3(0.008, 0, 0), 9.2).grasped_now) << "moving away again: close now";
 }
 
+TEST(Gripper, ANoiseLevelRiseOfTheDistanceIsNotAClosestApproach) {
+  GripperPolicy g;
+  g.reset(0.02, 0.03);
+  const Vec3 target(1, 0, 1);
+  g.set_object_goal(true, target, 10.0);
+  // A slow approach with +-0.4 mm of measurement noise (a quantised CAN link): the distance rises on some ticks,
+  // but never 1 mm above its smallest value, so the gripper waits for the via time.
+  for (int k = 0; k < 100; ++k) {
+    const double d = 0.015 - 1e-4 * k + ((k % 2) ? 4e-4 : -4e-4);
+    EXPECT_FALSE(g.tick(target + Vec3(d, 0, 0), 9.0 + 0.005 * k).closed) << "tick " << k;
+  }
+  EXPECT_TRUE(g.tick(target + Vec3(0.005, 0, 0), 10.0).grasped_now);
+}
+
 TEST(Gripper, NeverClosesOutOfToleranceOrOnAReachTarget) {
   GripperPolicy g;
   g.reset(0.02, 0.03);

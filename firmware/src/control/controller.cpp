@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "wbl/control/base_obstacle_box.hpp"
 #include "wbl/control/joint_box.hpp"
 #include "wbl/control/level2_target.hpp"
 #include "wbl/control/rotation.hpp"
@@ -121,6 +122,10 @@ Status Controller::configure(const ControllerConfig& c) noexcept {
     return Status::kInvalidConfig;
   }
   if (!(finite_positive(c.level2_gain) && c.level2_gain * c.dt <= 1.0)) return Status::kInvalidConfig;
+  if (c.obstacles.count > 0 && !ok(world::validate(c.obstacles))) return Status::kInvalidConfig;
+  CollisionRowsConfig collision = c.collision;
+  collision.mount = c.mount;
+  if (!ok(validate(collision))) return Status::kInvalidConfig;
   if (!finite_positive(c.resync_arm) || !finite_positive(c.resync_base_pos) || !finite_positive(c.resync_base_yaw)) {
     return Status::kInvalidConfig;
   }
@@ -128,6 +133,7 @@ Status Controller::configure(const ControllerConfig& c) noexcept {
   if (!ok(solver_.configure(c.hqp))) return Status::kInvalidConfig;
 
   config_ = c;
+  (void)collision_.configure(collision);  // validated above
   // The box's velocity and acceleration limits with the margin, once here rather than every tick.
   const double keep = 1.0 - c.limit_margin;
   box_limits_ = c.limits;
@@ -360,6 +366,19 @@ Status Controller::step_impl(const ControllerInput& in, ControllerOutput& out) n
     problem_.lo.coeffRef(i) = box.lo;
     problem_.hi.coeffRef(i) = box.hi;
     f.limits_conflict = f.limits_conflict || box.conflict;
+  }
+  // Obstacle dampers of the base footprint, from the measured base pose (the real footprint, not q*).
+  out.base_obstacle_rows = 0;
+  if (c.obstacles.count > 0) {
+    const BaseVec base_pose(in.base.x, in.base.y, in.base.yaw);
+    if (ok(collision_.build(base_pose, frames, c.obstacles, collision_rows_))) {
+      BaseVec lo = problem_.lo.head<kBaseDof>(), hi = problem_.hi.head<kBaseDof>();
+      const BaseObstacleBoxResult br = tighten_base_box(collision_rows_, lo, hi);
+      problem_.lo.head<kBaseDof>() = lo;
+      problem_.hi.head<kBaseDof>() = hi;
+      out.base_obstacle_rows = br.rows_applied;
+      f.obstacle_braking_short = br.short_of_braking;
+    }
   }
   problem_.x_tie.setZero();  // remaining freedom (if any): smallest velocity
 

@@ -12,32 +12,32 @@ void GripperPolicy::set_object_goal(bool pick, const Vec3& target, double tau_vi
   pick_active_ = pick;
   pick_target_ = target;
   pick_tau_ = tau_via;
-  prev_pick_distance_ = 1e300;
+  min_pick_distance_ = 1e300;
   holding_ = false;  // the object moved: if it was in the hand, the person took it
   placed_ = false;
-  prev_place_distance_ = 1e300;
+  min_place_distance_ = 1e300;
 }
 
 GripperTick GripperPolicy::tick(const Vec3& ee, double tau) noexcept {
   GripperTick t{};
   if (holding_) {
     const double d = (ee + grasp_offset_ - place_).norm();
-    if (d < release_tol_ && d > prev_place_distance_) {
+    if (d < release_tol_ && d > min_place_distance_ + kClosestApproachHysteresis) {
       holding_ = false;
       placed_ = true;
       pick_active_ = false;
       t.released_now = true;
     }
-    prev_place_distance_ = d;
+    if (d < min_place_distance_) min_place_distance_ = d;
   } else if (pick_active_ && !placed_) {
     const double d = (ee - pick_target_).norm();
-    if (d < grasp_tol_ && (tau >= pick_tau_ || d > prev_pick_distance_)) {
+    if (d < grasp_tol_ && (tau >= pick_tau_ || d > min_pick_distance_ + kClosestApproachHysteresis)) {
       holding_ = true;
       grasp_offset_ = pick_target_ - ee;
-      prev_place_distance_ = 1e300;
+      min_place_distance_ = 1e300;
       t.grasped_now = true;
     }
-    prev_pick_distance_ = d;
+    if (d < min_pick_distance_) min_pick_distance_ = d;
   }
   t.closed = holding_;
   return t;

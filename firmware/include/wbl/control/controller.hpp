@@ -41,6 +41,7 @@
 /// No heap, no exceptions; step() is allocation-free and bounded (the HQP's iteration bound).
 #include <cstdint>
 
+#include "wbl/control/collision_rows.hpp"
 #include "wbl/dynamics/panda_gravity.hpp"
 #include "wbl/hal/messages.hpp"
 #include "wbl/hqp/hqp.hpp"
@@ -131,6 +132,13 @@ struct ControllerConfig {
 
   hqp::Settings hqp{};
 
+  /// Obstacles the base footprint keeps clear of (frame W; none by default). Each footprint corner near an
+  /// obstacle gets a velocity damper (collision.base: influence, security distance, gain) that bounds the base
+  /// joints in the HQP box (base_obstacle_box.hpp), so the EE task is solved with the base kept clear.
+  world::ObstacleMap obstacles{};
+  /// Footprint and dampers; `collision.mount` is replaced by `mount`. Only the base rows are used.
+  CollisionRowsConfig collision{};
+
   [[nodiscard]] static Mat3 default_ee_rotation() noexcept;  ///< hand TCP orientation at q_a,init, base yaw 0
   [[nodiscard]] static ArmVec ready_posture() noexcept;      ///< libfranka ready pose
   [[nodiscard]] static ArmVec panda_tau_max() noexcept;      ///< Panda torque limits
@@ -161,6 +169,9 @@ struct ControllerFaults {
   bool hqp_iteration_limit = false;   ///< solver hit its bound: best feasible iterate used (running)
   bool resynchronized = false;        ///< q* was reset to the measured state this tick (running)
   bool torque_saturated = false;      ///< some |tau| was clamped to tau_max (running)
+  /// an obstacle damper asked the base to slow down faster than its acceleration limit allows: the base brakes at
+  /// the limit instead and may come closer than the security distance (running)
+  bool obstacle_braking_short = false;
   bool eigen_assert = false;          ///< an Eigen assertion fired during the step (running; investigate)
 
   /// Any flag that forced the safe command.
@@ -169,7 +180,7 @@ struct ControllerFaults {
   }
   [[nodiscard]] bool any() const noexcept {
     return safe_stop() || limits_conflict || hqp_iteration_limit || resynchronized || torque_saturated ||
-           eigen_assert;
+           obstacle_braking_short || eigen_assert;
   }
 };
 
@@ -190,6 +201,7 @@ struct ControllerOutput {
   TaskVec level1_target = TaskVec::Zero();  ///< v1 of eq. 5
   double level1_residual = 0.0;             ///< ||J dq* - v1||^2
   Vec3 ee_position = Vec3::Zero();          ///< measured EE position [m]
+  int base_obstacle_rows = 0;               ///< obstacle dampers that bounded the base this tick
   ArmVec gravity = ArmVec::Zero();          ///< g_a(q) [Nm] at the measured (or held) arm position
 };
 
@@ -239,6 +251,8 @@ class Controller {
   bool base_reference_primed_ = false;
   ArmVec last_good_arm_q_ = ArmVec::Zero();
   bool have_good_arm_q_ = false;
+  CollisionRowBuilder collision_{};
+  CollisionRows collision_rows_{};
   hqp::WholeBodyHqp solver_{};
   hqp::WholeBodyHqpProblem problem_{};
   hqp::WholeBodyHqpResult result_{};

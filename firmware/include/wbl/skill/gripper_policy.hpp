@@ -5,7 +5,9 @@
 /// SkillConfig::grasp_tolerance of the pick target (the reference passes the target there, at the contact
 /// velocity), or earlier at the closest approach if the EE is within tolerance and already moving away; it opens at
 /// the closest approach of the held object's reference point to the place point once it is within
-/// release_tolerance. A new object target while holding means the person took the object: the gripper
+/// release_tolerance. "Moving away" means the distance has risen kClosestApproachHysteresis above its smallest
+/// value so far: measured positions carry noise (a CAN link quantises every joint), and a rise at the noise level
+/// is not a closest approach. A new object target while holding means the person took the object: the gripper
 /// opens. Pure logic on the measured EE position, no I/O.
 #include "wbl/types.hpp"
 
@@ -16,6 +18,8 @@ struct GripperTick {
   bool grasped_now = false;   ///< closed at this tick
   bool released_now = false;  ///< opened at the place point at this tick
 };
+
+inline constexpr double kClosestApproachHysteresis = 1e-3;  ///< [m]
 
 class GripperPolicy {
  public:
@@ -36,12 +40,12 @@ class GripperPolicy {
   bool pick_active_ = false;
   Vec3 pick_target_ = Vec3::Zero();
   double pick_tau_ = 0.0;
-  double prev_pick_distance_ = 1e300;
+  double min_pick_distance_ = 1e300;   ///< [m] smallest EE-target distance since the goal was set
   Vec3 place_ = Vec3::Zero();
   bool holding_ = false;
   bool placed_ = false;
   Vec3 grasp_offset_ = Vec3::Zero();  ///< [m] object reference point - EE at the grasp
-  double prev_place_distance_ = 1e300;
+  double min_place_distance_ = 1e300;  ///< [m] smallest object-place distance since the grasp
 };
 
 }  // namespace wbl::skill
