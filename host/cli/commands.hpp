@@ -31,6 +31,7 @@ int cmd_scenarios(int argc, char** argv);
 int cmd_gateway(int argc, char** argv);
 int cmd_bench(int argc, char** argv);
 int cmd_skill(int argc, char** argv);
+int cmd_campaign(int argc, char** argv);
 
 /// Folder of the shipped scenarios (host/data/scenarios, found from the working directory or the source tree).
 [[nodiscard]] std::string scenarios_dir();

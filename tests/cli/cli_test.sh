@@ -64,6 +64,10 @@ basics)
   expect 2 "wbl run nosuchscenario" run nosuchscenario_wbl_cli_test
   expect 2 "wbl scenarios extra" scenarios extra
   expect 2 "wbl bench --nosuchoption" bench --nosuchoption
+  expect 2 "wbl campaign --nosuchoption" campaign --seed 1 --n 1 --nosuchoption
+  expect 2 "wbl campaign (no --seed)" campaign --n 1
+  expect 2 "wbl campaign --n 0" campaign --seed 1 --n 0
+  expect 2 "wbl campaign --family nosuchfamily" campaign --seed 1 --n 1 --family nosuchfamily
   help=$("$wbl" --help)
   for code in "0 = passed" "1 = checks failed" "2 = usage or input error"; do
     printf '%s\n' "$help" | grep -qF "$code" || bad "wbl --help does not document '$code'"
