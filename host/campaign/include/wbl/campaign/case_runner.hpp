@@ -58,6 +58,10 @@ struct CaseResult {
 
 /// Every case on `jobs` threads (at least 1); results in case order, whatever the number of threads. `on_done` (if
 /// given) is called once per finished case, from the worker threads, one call at a time.
+/// Each run owns its simulator, skill and log; what runs share is only read (the model). One exception outside this
+/// project: Box2D 2.4.1 counts b2Distance / b2TimeOfImpact calls in unsynchronised global statistics (b2_gjkCalls,
+/// b2_toiCalls, ...), which concurrent runs update together. The solver never reads them, so no result depends on
+/// them (campaign_end_to_end_test compares the log hashes of 1 and 3 threads), but a thread sanitizer reports them.
 using CaseDone = void (*)(const CaseResult& result, int done, int total, void* user);
 [[nodiscard]] std::vector<CaseResult> run_cases(const std::vector<CampaignCase>& cases,
                                                 const sim::run::ModelData& model, int jobs,
