@@ -61,7 +61,8 @@ TEST(KdlConvention, RigidBodyInertiaTakesTheCentroidalInertiaAndStoresItAboutThe
   for (int i = 0; i < 7; ++i) {
     const KDL::RigidBodyInertia k = wbl::test::kdl_gaz_link(i);
     const sim::RigidBodyInertia b = sim::gaz_link(i);
-    const Eigen::Map<const Eigen::Matrix3d> about_origin(k.getRotationalInertia().data);
+    const KDL::RotationalInertia rotational = k.getRotationalInertia();  // a value: keep it alive for the map
+    const Eigen::Map<const Eigen::Matrix3d> about_origin(rotational.data);
     const wbl::Mat3 expected =
         b.inertia_com + b.mass * (b.com.squaredNorm() * wbl::Mat3::Identity() - b.com * b.com.transpose());
     EXPECT_LT((about_origin - expected).cwiseAbs().maxCoeff(), 1e-15) << "link " << i + 1;

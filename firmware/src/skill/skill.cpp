@@ -8,6 +8,8 @@
 namespace wbl::skill {
 namespace {
 
+constexpr double kClockLookAhead = ReferenceClockLimits{}.look_ahead;  // [s] of reference time
+
 [[nodiscard]] bool state_usable(const hal::BaseState& b, const hal::ArmState& a) noexcept {
   if (b.valid == 0 || a.valid == 0) return false;
   if (!std::isfinite(b.x) || !std::isfinite(b.y) || !std::isfinite(b.yaw)) return false;
@@ -102,6 +104,14 @@ Status Skill::start(const SkillInput& in) noexcept {
   tau_ = task_.tau_begin;
   ee_measured_ = ee.position;
   gripper_.reset(config_.grasp_tolerance, config_.release_tolerance);
+  ReferenceClockLimits clock_limits;
+  clock_limits.ee_speed_cap = config_.ee_speed_cap;
+  clock_limits.base_speed_cap = config_.base_speed_cap;
+  clock_limits.yaw_rate_cap = config_.yaw_rate_cap;
+  clock_limits.rate_accel = config_.rate_accel;
+  clock_limits.lag_tolerance = config_.lag_tolerance;
+  clock_.reset(config_.time_rate, clock_limits);
+  last_clock_ = ClockTick{};
   gripper_.set_object_goal(false, task_.pick_position, task_.tau_pick);
   gripper_.set_place_point(task_.place_position);
   encoded_object_ = task_.pick_position;
@@ -137,6 +147,9 @@ void Skill::count(const SkillOutput& out) noexcept {
   c.past_span_ticks += out.faults.reference_past_span ? 1 : 0;
   c.hqp_iteration_sum += static_cast<std::uint64_t>(std::max(0, out.control.hqp_iterations));
   c.max_hqp_iterations = std::max(c.max_hqp_iterations, out.control.hqp_iterations);
+  c.clock_speed_limited_ticks += last_clock_.speed_limited ? 1 : 0;
+  c.clock_lag_limited_ticks += last_clock_.lag_limited ? 1 : 0;
+  c.min_clock_rate = std::min(c.min_clock_rate, out.time_rate);
 }
 
 Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
@@ -152,9 +165,10 @@ Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
     return out.status;
   }
   // 1. This tick's reference time: skipped periods advance it with run time.
-  tau_ += config_.time_rate * kControlPeriodS * static_cast<double>(in.missed_periods);
+  const double rate = clock_.rate();
+  tau_ += rate * kControlPeriodS * static_cast<double>(in.missed_periods);
   out.tau = tau_;
-  out.time_rate = config_.time_rate;
+  out.time_rate = rate;
   // 2.-3. Adopt a finished update; xi(tau).
   out.reference_switched = port_->begin_tick(tau_);
   ReferenceSample ref;
@@ -163,7 +177,8 @@ Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
     ref.ee_position.setConstant(std::nan(""));  // the controller turns this into its safe command
   }
   out.faults.reference_past_span = tau_ > task_.tau_end;
-  ref.ee_velocity *= config_.time_rate;  // d p / d tau -> run time
+  const ReferenceSample ref_tau = ref;  // d p / d tau, for the clock
+  ref.ee_velocity *= rate;              // d p / d tau -> run time
   ref.t = tau_;
   out.reference = ref;
   // 4. Controller (HQP + eq. 8), then the gripper on the measured EE.
@@ -179,6 +194,14 @@ Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
     const GripperTick g = gripper_.tick(ee_measured_, tau_);
     out.grasped_now = g.grasped_now;
     out.released_now = g.released_now;
+    // The clock's rate for the next advance: this sample and one a look-ahead further (clamped to the span).
+    const double tau_ahead = std::min(tau_ + kClockLookAhead, task_.tau_end);
+    ReferenceSample ahead = ref_tau;
+    double span = tau_ahead - tau_;
+    if (!(span > 0.0) || port_->sample(tau_ahead, ahead) != Status::kOk) span = 0.0;
+    if (!out.faults.reference_error) last_clock_ = clock_.update(ref_tau, ahead, span, ee_measured_, kControlPeriodS);
+  } else {
+    last_clock_ = ClockTick{};
   }
   out.arm.gripper = gripper_.holding() ? 1 : 0;
   out.holding = gripper_.holding();
@@ -207,8 +230,8 @@ void Skill::take_target(const SkillInput& in, SkillOutput& out) noexcept {
   GoalContext ctx;
   ctx.now = in.now;
   ctx.tau_now = tau_;
-  ctx.tau_anchor = tau_ + config_.time_rate * kControlPeriodS;
-  ctx.time_rate = config_.time_rate;
+  ctx.tau_anchor = tau_ + clock_.rate() * kControlPeriodS;
+  ctx.time_rate = config_.time_rate;  // the person's schedule maps to reference time at the nominal rate
   ctx.ee_position = ee_measured_;
   ctx.holding = gripper_.holding();
   ev.tau_anchor = ctx.tau_anchor;
@@ -249,7 +272,7 @@ void Skill::take_target(const SkillInput& in, SkillOutput& out) noexcept {
     ++counters_.updates;
     if (measure && port_->sample(ctx.tau_anchor, after) == Status::kOk) {
       ev.jump_position = (after.ee_position - before.ee_position).norm();
-      ev.jump_velocity = (after.ee_velocity - before.ee_velocity).norm() * config_.time_rate;
+      ev.jump_velocity = (after.ee_velocity - before.ee_velocity).norm() * clock_.rate();
     }
   }
   if (place) {
@@ -268,7 +291,7 @@ void Skill::update(const SkillInput& in, SkillOutput& out) noexcept {
   if (in.have_target) take_target(in, out);
   out.holding = gripper_.holding();
   // 6. The next tick's reference time.
-  tau_ += config_.time_rate * kControlPeriodS;
+  tau_ += clock_.rate() * kControlPeriodS;
 }
 
 }  // namespace wbl::skill

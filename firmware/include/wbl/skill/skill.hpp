@@ -8,12 +8,14 @@
 ///
 /// One tick, in this order (Skill::step = control() then update(); the robot calls them around its HAL writes so
 /// the command goes out before the reactive update is computed):
-///  control(): 1. the reference time tau of this tick (tau advances by time_rate x period per tick, plus skipped
-///                periods: the reference keeps pace with run time);
+///  control(): 1. the reference time tau of this tick (tau advances by the governed clock's rate x period per
+///                tick, plus skipped periods: reference_clock.hpp; the rate is time_rate unless a speed cap or the
+///                robot's lag slows it);
 ///             2. ReferencePort::begin_tick(tau) (an asynchronous port adopts a finished update here);
 ///             3. xi(tau) (Algorithm 1 step 6); its EE velocity is converted from d p / d tau to run time
-///                (x time_rate), which is also the velocity convention of the run log;
-///             4. Controller::step (HQP + eq. 8), then the gripper policy on the measured EE;
+///                (x this tick's rate), which is also the velocity convention of the run log;
+///             4. Controller::step (HQP + eq. 8), then the gripper policy on the measured EE, then the clock's
+///                rate for the next advance (from xi(tau), xi(tau + look-ahead) and the measured EE);
 ///  update():  5. a new target observation (at most one per tick) -> goal policy (goal_policy.hpp) -> the update,
 ///                anchored at the NEXT tick's reference time, so the reference the next tick samples is continuous
 ///                with this one (the anchor pins position, velocity and base there);
@@ -32,6 +34,7 @@
 #include "wbl/reference_sample.hpp"
 #include "wbl/skill/goal_policy.hpp"
 #include "wbl/skill/gripper_policy.hpp"
+#include "wbl/skill/reference_clock.hpp"
 #include "wbl/skill/reference_port.hpp"
 #include "wbl/skill/skill_config.hpp"
 #include "wbl/status.hpp"
@@ -118,6 +121,9 @@ struct SkillCounters {
   std::uint64_t refused = 0;            ///< targets refused or updates failed
   std::uint64_t hqp_iteration_sum = 0;
   int max_hqp_iterations = 0;
+  std::uint64_t clock_speed_limited_ticks = 0;  ///< the reference clock ran below time_rate for a speed cap
+  std::uint64_t clock_lag_limited_ticks = 0;    ///< ... because the robot lagged the reference
+  double min_clock_rate = 1e300;                ///< [-] slowest rate of the run
 };
 
 /// Which part of Skill::init failed.
@@ -203,6 +209,8 @@ class Skill {
   control::Controller controller_{};
   control::ControllerInput control_in_{};
   GripperPolicy gripper_{};
+  ReferenceClock clock_{};
+  ClockTick last_clock_{};
   double tau_ = 0.0;
   Vec3 ee_measured_ = Vec3::Zero();
   Vec3 encoded_object_ = Vec3::Zero();

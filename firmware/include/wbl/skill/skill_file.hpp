@@ -18,7 +18,7 @@
 
 namespace wbl::skill {
 
-inline constexpr std::uint16_t kSkillFormatVersion = 1;
+inline constexpr std::uint16_t kSkillFormatVersion = 2;  ///< 2: reference clock fields
 
 /// Bytes of a skill file of this build's format version.
 [[nodiscard]] std::size_t skill_file_size() noexcept;

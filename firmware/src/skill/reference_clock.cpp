@@ -1,0 +1,46 @@
+#include "wbl/skill/reference_clock.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wbl::skill {
+namespace {
+
+// The largest rate at which a reference derivative of magnitude `per_tau` [unit / s of tau] stays within `cap`
+// [unit / s].
+[[nodiscard]] double rate_for(double cap, double per_tau, double nominal) noexcept {
+  return per_tau * nominal > cap ? cap / per_tau : nominal;
+}
+
+}  // namespace
+
+ClockTick ReferenceClock::update(const ReferenceSample& now, const ReferenceSample& ahead, double ahead_span,
+                                 const Vec3& ee_measured, double dt) noexcept {
+  ClockTick t{};
+  double cap = nominal_;
+  cap = std::min(cap, rate_for(limits_.ee_speed_cap, now.ee_velocity.norm(), nominal_));
+  if (ahead_span > 0.0) {
+    cap = std::min(cap, rate_for(limits_.ee_speed_cap, ahead.ee_velocity.norm(), nominal_));
+    const double base_per_tau = (ahead.base_pose.head<2>() - now.base_pose.head<2>()).norm() / ahead_span;
+    const double yaw_per_tau = std::fabs(ahead.base_pose.coeff(2) - now.base_pose.coeff(2)) / ahead_span;
+    cap = std::min(cap, rate_for(limits_.base_speed_cap, base_per_tau, nominal_));
+    cap = std::min(cap, rate_for(limits_.yaw_rate_cap, yaw_per_tau, nominal_));
+  }
+  t.speed_limited = cap < nominal_;
+  const double lag = (now.ee_position - ee_measured).norm();
+  if (!(lag <= limits_.lag_tolerance)) {  // NaN lag: cap becomes NaN and is stopped below
+    cap *= limits_.lag_tolerance / lag;
+    t.lag_limited = true;
+  }
+  if (!std::isfinite(cap) || cap < 0.0) cap = 0.0;  // a non-finite sample: stop the clock (the controller stops too)
+  t.rate_cap = cap;
+  const double step = limits_.rate_accel * dt;
+  if (cap > rate_) {
+    rate_ = std::min(cap, rate_ + step);
+  } else if (cap < rate_) {
+    rate_ = std::max(cap, rate_ - step);
+  }
+  return t;
+}
+
+}  // namespace wbl::skill
