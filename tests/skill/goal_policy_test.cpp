@@ -150,6 +150,23 @@ TEST_F(Policy, EveryRefusalIsNamedAndChangesNothing) {
   }
 }
 
+TEST_F(Policy, ATargetBeyondAWallOfTheRoomIsRefusedAsUnreachableWithTheReason) {
+  // The paper's lab: the east wall's inner face is at x = 5.5 m. A target 0.3 m behind it could be "reached" from a
+  // clear pose on the far side; from inside the room it cannot.
+  SkillConfig cfg;
+  PlannedGoal g;
+  GoalRefusal r = GoalRefusal::kNone;
+  EXPECT_EQ(plan_goal(obs(Vec3(6.0, 0.5, 1.0), hal::TargetIntent::kReach), ctx(1.0, 1.0), cfg, task(),
+                      task().pick_position, mkmp(), placement(), g, &r),
+            Status::kOutOfDomain);
+  EXPECT_EQ(r, GoalRefusal::kUnreachable);
+  EXPECT_EQ(g.placement, world::PlacementReason::kBeyondAWall) << world::to_string(g.placement);
+  // A reachable target in the room is not affected.
+  EXPECT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 0.9), hal::TargetIntent::kReach), ctx(1.0, 1.0), cfg, task(),
+                      task().pick_position, mkmp(), placement(), g, &r),
+            Status::kOk);
+}
+
 TEST_F(Policy, APlaceRequestIsGoalOneAtTheLearnedPlaceTimeWithAFreeVelocity) {
   SkillConfig cfg;
   PlannedGoal g;

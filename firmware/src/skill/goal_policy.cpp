@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "wbl/world/demonstration_novelty.hpp"
+#include "wbl/world/wall_crossing.hpp"
 
 namespace wbl::skill {
 
@@ -82,6 +83,14 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
     out.base_preference = base;
     out.novelty = g.novelty;
     return pst;
+  }
+  const Eigen::Vector2d here = ctx.base_pose.head<2>(), there = placed.pose.head<2>(), goal = target.head<2>();
+  if (world::crosses_a_wall(here, there, config.obstacles) || world::crosses_a_wall(there, goal, config.obstacles)) {
+    if (refusal != nullptr) *refusal = GoalRefusal::kUnreachable;
+    out.placement = world::PlacementReason::kBeyondAWall;
+    out.base_preference = base;
+    out.novelty = g.novelty;
+    return Status::kOutOfDomain;
   }
   g.goal.base_given = true;
   g.goal.base_pose = placed.pose;

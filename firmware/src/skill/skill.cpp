@@ -233,6 +233,7 @@ void Skill::take_target(const SkillInput& in, SkillOutput& out) noexcept {
   ctx.tau_anchor = tau_ + clock_.rate() * kControlPeriodS;
   ctx.time_rate = config_.time_rate;  // the person's schedule maps to reference time at the nominal rate
   ctx.ee_position = ee_measured_;
+  ctx.base_pose = BaseVec(in.base.x, in.base.y, in.base.yaw);
   ctx.holding = gripper_.holding();
   ev.tau_anchor = ctx.tau_anchor;
   PlannedGoal plan;

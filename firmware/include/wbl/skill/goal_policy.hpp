@@ -17,7 +17,9 @@
 ///  - base pose: the M-KMP pose for the target (Algorithm 1 step 2) is the preference; the base goes to the nearest
 ///    pose whose footprint clears every obstacle by SkillConfig::base_clearance and from which the target lies in
 ///    the arm's reach shell, in front of the arm (wbl/world/base_placement.hpp). A target for which no such pose
-///    exists is refused before anything moves (kOutOfDomain, with the placement's reason);
+///    exists is refused before anything moves (kOutOfDomain, with the placement's reason), and so is a target
+///    whose placed pose, or the target itself, lies beyond a wall as seen from the robot (the straight line from
+///    the measured base to the placed pose, or from there to the target, crosses a wall: wall_crossing.hpp);
 ///  - how far the target lies outside the demonstrations (eq. 4's M-KMP variance, normalised: 0 on them, 1 where
 ///    they carry no information) is reported with the goal.
 #include <cstdint>
@@ -83,6 +85,7 @@ struct GoalContext {
   double tau_anchor = 0.0;         ///< [s] reference time at which an update takes over (the next tick's)
   double time_rate = 1.0;          ///< [-] d tau / d t
   Vec3 ee_position = Vec3::Zero(); ///< [m] W, measured EE
+  BaseVec base_pose = BaseVec::Zero();  ///< [m, m, rad] W, measured base
   bool holding = false;            ///< the gripper holds the object
 };
 

@@ -47,6 +47,7 @@ enum class PlacementReason : std::uint8_t {
   kNotInFront,           ///< (feasible) bearing outside reach.cone
   kTargetOverBase,       ///< (feasible) the target is over the robot's own footprint (+ self_clearance)
   kFootprintCollision,   ///< (feasible) the footprint is closer than clearance to obstacle `obstacle`
+  kBeyondAWall,          ///< the target, or the only clear base pose for it, lies beyond a wall of the room
 };
 
 [[nodiscard]] constexpr const char* to_string(PlacementReason r) noexcept {
@@ -62,6 +63,7 @@ enum class PlacementReason : std::uint8_t {
     case PlacementReason::kNotInFront: return "target not in front of the arm";
     case PlacementReason::kTargetOverBase: return "target over the robot's own base";
     case PlacementReason::kFootprintCollision: return "base footprint too close to an obstacle";
+    case PlacementReason::kBeyondAWall: return "target beyond a wall of the room";
   }
   return "unknown";
 }
