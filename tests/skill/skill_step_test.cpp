@@ -134,5 +134,29 @@ TEST_F(Fixture, TheReferenceTimeAdvancesAtTheRateAndWithSkippedPeriods) {
   EXPECT_EQ(out.time_rate, 0.5);
 }
 
+// The learned mean passes the demonstrated pick point only within centimetres, so a grasping skill always gives
+// its first object target a via-point (a pick at the learned pick time), while a reaching skill plays the
+// demonstration unchanged for a target at the demonstrated point.
+TEST_F(Fixture, AGraspingSkillAlwaysPlansItsFirstObjectTargetAndAReachingSkillKeepsTheDemonstration) {
+  for (const bool grasp : {true, false}) {
+    SkillConfig c = syn::skill_config();
+    c.grasp = grasp;
+    ASSERT_EQ(skill->init(c, image(), *tkmp, *mkmp), Status::kOk);
+    ASSERT_EQ(skill->start(input()), Status::kOk);
+    SkillOutput out;
+    (void)skill->step(input(), out);
+    hal::TargetObservation at_a = reach(image().task.pick_position, 1, 0.0);
+    at_a.intent = static_cast<std::uint8_t>(hal::TargetIntent::kDefault);
+    (void)skill->step(input(true, at_a), out);
+    ASSERT_TRUE(out.goal_event);
+    EXPECT_FALSE(out.faults.target_refused) << to_string(out.event.refusal);
+    EXPECT_EQ(out.event.changed, grasp);
+    EXPECT_EQ(out.event.pick, grasp);
+    if (grasp) {
+      EXPECT_DOUBLE_EQ(out.event.tau_via, image().task.t_pick);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace wbl::skill

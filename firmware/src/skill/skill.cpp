@@ -9,6 +9,8 @@ namespace wbl::skill {
 namespace {
 
 constexpr double kClockLookAhead = ReferenceClockLimits{}.look_ahead;  // [s] of reference time
+// [m] W: a point no target is near, so the first target of that role always makes an update.
+const Vec3 kNothingEncoded = Vec3::Constant(1e6);
 
 [[nodiscard]] bool state_usable(const hal::BaseState& b, const hal::ArmState& a) noexcept {
   if (b.valid == 0 || a.valid == 0) return false;
@@ -114,9 +116,13 @@ Status Skill::start(const SkillInput& in) noexcept {
   last_clock_ = ClockTick{};
   gripper_.set_object_goal(false, task_.pick_position, task_.tau_pick);
   gripper_.set_place_point(task_.place_position);
-  encoded_object_ = task_.pick_position;
+  // What the reference encodes before any target: a reaching skill plays the demonstration, which passes the
+  // demonstrated pick point A. A grasping skill must close within grasp_tolerance of the object and open within
+  // release_tolerance of the place point, and the learned mean passes A and B only within a few centimetres
+  // (3.7 cm at A for the shipped model), so its first object and place targets always get their via-points.
+  encoded_object_ = config_.grasp ? kNothingEncoded : task_.pick_position;
   encoded_object_tau_ = task_.tau_pick;
-  encoded_place_ = task_.place_position;
+  encoded_place_ = config_.grasp ? kNothingEncoded : task_.place_position;
   have_object_sequence_ = have_place_sequence_ = false;
   counters_ = SkillCounters{};
   started_ = true;
