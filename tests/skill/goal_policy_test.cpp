@@ -150,6 +150,24 @@ TEST_F(Policy, EveryRefusalIsNamedAndChangesNothing) {
   }
 }
 
+TEST_F(Policy, ALateAutomaticReachComesForwardToTheSpanEndMarginOrIsRefused) {
+  SkillConfig cfg;
+  PlannedGoal g;
+  GoalRefusal r = GoalRefusal::kNone;
+  // 1.5 m away: distance / kAutoReachSpeed = 6 s would end past the 26 s span; it comes to 26 - 1 s.
+  const Vec3 far = Vec3(0.7, 0.0, 1.0) + Vec3(0.0, 1.5, 0.0);
+  ASSERT_EQ(plan_goal(obs(far, hal::TargetIntent::kReach), ctx(20.0, 1.0), cfg, task(), task().pick_position,
+                      mkmp(), placement(), g, &r),
+            Status::kOk)
+      << to_string(r);
+  EXPECT_DOUBLE_EQ(g.goal.t_via, task().tau_end - kReachSpanEndMargin);
+  // At 24 s that would leave less than kMinReachLead: refused, not squeezed.
+  EXPECT_EQ(plan_goal(obs(far, hal::TargetIntent::kReach), ctx(24.0, 1.0), cfg, task(), task().pick_position, mkmp(),
+                      placement(), g, &r),
+            Status::kOutOfDomain);
+  EXPECT_EQ(r, GoalRefusal::kViaOutsideSpan);
+}
+
 TEST_F(Policy, ATargetBeyondAWallOfTheRoomIsRefusedAsUnreachableWithTheReason) {
   // The paper's lab: the east wall's inner face is at x = 5.5 m. A target 0.3 m behind it could be "reached" from a
   // clear pose on the far side; from inside the room it cannot.

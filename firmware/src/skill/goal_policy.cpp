@@ -55,6 +55,11 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
   } else {
     const double lead = std::max(kMinReachLead, (target - ctx.ee_position).norm() / kAutoReachSpeed);
     tau_via = ctx.tau_now + ctx.time_rate * lead;
+    // Late in the span the automatic via time comes forward to kReachSpanEndMargin before the span end (the
+    // governed clock keeps the faster approach within the speed caps), as long as that leaves kMinReachLead of
+    // run time at the nominal rate; otherwise the target is refused below.
+    const double latest = task.tau_end - kReachSpanEndMargin;
+    if (tau_via > latest && latest - ctx.tau_now >= ctx.time_rate * kMinReachLead) tau_via = latest;
   }
   if (!(tau_via > ctx.tau_anchor)) return refuse(Status::kOutOfDomain, GoalRefusal::kViaInPast);
   if (tau_via < task.tau_begin || tau_via > task.tau_end) {
@@ -75,8 +80,14 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
   g.base_preference = base;
   g.outside_demos = info.outside_span;
   (void)world::demonstration_novelty(mkmp, target, g.novelty);  // a status message only: 0 if it cannot say
+  // A preference on the far side of a wall from the target (the M-KMP extrapolates beyond the room) would lead the
+  // placement to a clear pose outside the room: search from the target's own floor point instead.
+  BaseVec search_from = base;
+  if (world::crosses_a_wall(target.head<2>(), base.head<2>(), config.obstacles)) {
+    search_from.head<2>() = target.head<2>();
+  }
   world::PlacementResult placed;
-  const Status pst = placement.place(base, target, config.obstacles, placed);
+  const Status pst = placement.place(search_from, target, config.obstacles, placed);
   if (pst != Status::kOk) {
     if (refusal != nullptr) *refusal = GoalRefusal::kUnreachable;
     out.placement = placed.reason;  // the caller reports why

@@ -10,8 +10,10 @@
 ///    (SkillConfig::grasp) and holds nothing; otherwise it is reached. A pick asked of a reaching skill is refused;
 ///  - via time: the time the observation asks for (on the observation's clock), else the learned phase: the
 ///    demonstrated pick time for a pick, the demonstrated place time for the place point, and for a reach the
-///    later of now + kMinReachLead and the time a kAutoReachSpeed approach would take; a via time in the past or
-///    outside the T-KMP span is refused (never clamped silently);
+///    later of now + kMinReachLead and the time a kAutoReachSpeed approach would take, but no later than
+///    kReachSpanEndMargin before the span end while that still leaves kMinReachLead (the governed clock keeps
+///    the faster approach within the speed caps); a via time in the past or outside the T-KMP span is refused
+///    (never clamped silently);
 ///  - pick velocity: the demonstrated contact velocity [m/s] in run time, given to the T-KMP as d p / d tau =
 ///    v / time_rate (the reference plays at time_rate, so the robot passes at v in run time);
 ///  - base pose: the M-KMP pose for the target (Algorithm 1 step 2) is the preference; the base goes to the nearest
@@ -39,6 +41,9 @@ inline constexpr int kPlaceGoalId = 1;
 inline constexpr double kUnchangedTolerance = 0.005;  ///< [m] target moves smaller than this are not changes
 inline constexpr double kMinReachLead = 2.0;          ///< [s] run time: automatic reach via time at least this far
 inline constexpr double kAutoReachSpeed = 0.25;       ///< [m/s] automatic reach via time: distance / this speed
+/// [s] reference time: an automatic reach via time is at least this far before the span end (a via-point closer to
+/// the end makes the KMP overshoot: its kernel has no data beyond the end to hold the reference)
+inline constexpr double kReachSpanEndMargin = 1.0;
 
 /// What the demonstrations say about the task (model metadata), in reference time.
 struct TaskKnowledge {
