@@ -8,6 +8,7 @@
 #include <string>
 
 #include "wbl/campaign/generator.hpp"
+#include "wbl/skill/goal_policy.hpp"
 
 namespace wbl::campaign {
 namespace {
@@ -132,7 +133,8 @@ TEST(CampaignEdgeFamily, CoversEveryKindAndMarksTheUnreachableOnes) {
         break;
       case EdgeKind::kMoveAfterPlace:
         EXPECT_GT(mv[0].t, timing.t_place);
-        EXPECT_FALSE(c.reachable) << "less than the skill's 2 s reach lead is left in the learned span";
+        // Reachable exactly when the skill's shortest reach lead still fits in the learned span.
+        EXPECT_EQ(c.reachable, mv[0].t + wbl::skill::kMinReachLead <= timing.span_end) << mv[0].t;
         break;
       case EdgeKind::kSameSpotTwice:
         ASSERT_EQ(mv.size(), 2u);

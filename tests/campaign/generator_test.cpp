@@ -81,9 +81,10 @@ TEST(CampaignGenerator, CaseIDoesNotDependOnTheCampaignSize) {
 }
 
 TEST(CampaignGenerator, TextsAreThoseOfTheReferenceBuild) {
-  // A generator change that moves any sampled number changes this hash (update it deliberately, with the reason);
+  // A generator change that moves any sampled number changes this hash (update it deliberately, with the reason;
+  // last: the skill's shorter automatic reach lead, 1.5 s at 0.5 m/s, moves every reach time);
   // a platform whose build gives another hash is not bit-reproducible.
-  EXPECT_EQ(texts_hash(cases(1, 9)), 0x3ebb91bf2f71e787ull) << std::hex << texts_hash(cases(1, 9));
+  EXPECT_EQ(texts_hash(cases(1, 9)), 0x8e21a26e8d5c956full) << std::hex << texts_hash(cases(1, 9));
 }
 
 TEST(CampaignGenerator, EveryGeneratedFileParsesAndNamesItsCase) {

@@ -95,7 +95,8 @@ TEST_F(Policy, DefaultIntentPicksInAGraspingSkillAndReachesInAReachingSkillOrWhi
                       nullptr),
             Status::kOk);
   EXPECT_FALSE(g.pick);
-  EXPECT_EQ(g.goal.velocity, kmp::GoalVelocity::kDontCare);
+  EXPECT_EQ(g.goal.velocity, kmp::GoalVelocity::kGiven) << "a reach arrives at rest";
+  EXPECT_EQ(g.goal.ee_velocity, Vec3::Zero());
   GoalContext holding = ctx(1.0, 1.0);
   holding.holding = true;
   ASSERT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 0.9)), holding, grasping, task(), task().pick_position, mkmp(), placement(), g, nullptr),
@@ -154,9 +155,9 @@ TEST_F(Policy, ALateAutomaticReachComesForwardToTheSpanEndMarginOrIsRefused) {
   SkillConfig cfg;
   PlannedGoal g;
   GoalRefusal r = GoalRefusal::kNone;
-  // 1.5 m away: distance / kAutoReachSpeed = 6 s would end past the 26 s span; it comes to 26 - 1 s.
+  // 1.5 m away at 23 s: distance / kAutoReachSpeed = 3 s would end past 26 - 1 s; it comes to 25 s.
   const Vec3 far = Vec3(0.7, 0.0, 1.0) + Vec3(0.0, 1.5, 0.0);
-  ASSERT_EQ(plan_goal(obs(far, hal::TargetIntent::kReach), ctx(20.0, 1.0), cfg, task(), task().pick_position,
+  ASSERT_EQ(plan_goal(obs(far, hal::TargetIntent::kReach), ctx(23.0, 1.0), cfg, task(), task().pick_position,
                       mkmp(), placement(), g, &r),
             Status::kOk)
       << to_string(r);

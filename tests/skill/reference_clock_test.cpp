@@ -109,6 +109,28 @@ TEST(ReferenceClock, ANonFiniteSampleStopsTheClockGradually) {
   EXPECT_GE(c.rate(), 1.0 - ReferenceClockLimits{}.rate_accel * kDt - 1e-15);  // no step, a ramp
 }
 
+TEST(ReferenceClock, AHoldPointBringsTheClockToRestThereWithinTheSlewBound) {
+  ReferenceClockLimits lim;
+  ReferenceClock c;
+  c.reset(1.0, lim);
+  const double hold = 2.0;
+  double tau = 0.0, prev = c.rate();
+  bool holding_seen = false;
+  for (int k = 0; k < 5000; ++k) {
+    const auto t = c.update(sample(0.1), sample(0.1), 0.5, Vec3::Zero(), kDt, hold - tau);
+    holding_seen = holding_seen || t.holding;
+    EXPECT_LE(std::fabs(c.rate() - prev), lim.rate_accel * kDt + 1e-12) << "tick " << k;
+    prev = c.rate();
+    tau = std::min(tau + c.rate() * kDt, hold);
+  }
+  EXPECT_TRUE(holding_seen);
+  EXPECT_NEAR(tau, hold, 1e-3);
+  EXPECT_LT(c.rate(), 1e-3);
+  // Released (a new goal): back to nominal within the slew bound.
+  for (int k = 0; k < 1000; ++k) (void)c.update(sample(0.1), sample(0.1), 0.5, Vec3::Zero(), kDt);
+  EXPECT_EQ(c.rate(), 1.0);
+}
+
 TEST(ReferenceClock, SeededRandomInputsKeepTheRateInItsRangeAndItsSlewBound) {
   std::mt19937_64 rng(1224);
   std::uniform_real_distribution<double> u(0.0, 4.0);

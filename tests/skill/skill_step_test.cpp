@@ -158,5 +158,40 @@ TEST_F(Fixture, AGraspingSkillAlwaysPlansItsFirstObjectTargetAndAReachingSkillKe
   }
 }
 
+// "Reach" means arrive and stay: a reaching skill's reference comes to rest at the reach's via time (the EE at the
+// target, velocity 0) and stays there until the next goal, which starts the clock again.
+TEST_F(Fixture, AReachingSkillRestsAtAReachedTargetUntilTheNextGoal) {
+  SkillConfig c = syn::skill_config();
+  c.grasp = false;
+  ASSERT_EQ(skill->init(c, image(), *tkmp, *mkmp), Status::kOk);
+  ASSERT_EQ(skill->start(input()), Status::kOk);
+  SkillOutput out;
+  (void)skill->step(input(), out);
+  const Vec3 target = image().task.pick_position + Vec3(-0.1, 0.1, 0.05);
+  (void)skill->step(input(true, reach(target, 1, 4.0)), out);
+  ASSERT_TRUE(out.goal_event);
+  ASSERT_FALSE(out.faults.target_refused) << to_string(out.event.refusal);
+  const double tau_via = out.event.tau_via;
+  auto run = [&](int ticks) {
+    for (int k = 0; k < ticks; ++k) {
+      (void)skill->step(input(), out);
+      plant.base_cmd = out.base;
+      plant.arm_cmd = out.arm;
+      ++plant.arm_writes;
+      plant.step(1e-3);
+    }
+  };
+  run(8000);  // 8 s: well past the via time
+  EXPECT_NEAR(out.tau, tau_via, 1e-9);
+  EXPECT_LT(out.time_rate, 1e-6);
+  EXPECT_LT((out.reference.ee_position - target).norm(), 1e-3);
+  EXPECT_LT(out.reference.ee_velocity.norm(), 1e-6);
+  // The next goal releases the clock (its update replaces the rested-at via-point, which lies at the anchor).
+  (void)skill->step(input(true, reach(target + Vec3(0.0, -0.2, 0.0), 2, 14.0)), out);
+  ASSERT_FALSE(out.faults.target_refused) << to_string(out.event.refusal);
+  run(1000);
+  EXPECT_GT(out.tau, tau_via + 0.1);
+}
+
 }  // namespace
 }  // namespace wbl::skill

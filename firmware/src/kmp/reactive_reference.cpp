@@ -140,20 +140,38 @@ Status ReactiveReference::set_goal(double t_now, const Goal& goal, GoalResult* r
   std::array<Tkmp::Edit, 2> edits{};
   int n = 0;
   const ViaId old = goal_via_[static_cast<std::size_t>(goal.id)];
+  // The goal's previous via-point may sit at t_now itself (a reference clock resting at a reached target): then
+  // a new anchor would land on it, so the anchor takes over its slot and the goal becomes a new via-point.
+  bool old_at_now = false;
+  if (old != kNoVia) {
+    Tkmp::Via ov;
+    old_at_now = tkmp_->get_via(old, ov) == Status::kOk &&
+                 std::abs(ov.s.coeff(0) - t_now) < config_.anchor_min_separation;
+  }
   bool anchored = false;
+  bool anchor_took_old = false;
   if (std::abs(goal.t_via - t_now) >= config_.anchor_min_separation && anchor_allowed(t_now, old, kNoVia)) {
     Tkmp::Edit& ae = edits[static_cast<std::size_t>(n++)];
     const Status as = make_anchor(t_now, ae.via);
     if (as != Status::kOk) return as;
-    ae.kind = anchor_via_ != kNoVia ? ViaEditKind::kReplace : ViaEditKind::kUpsert;
-    ae.target = anchor_via_;
+    if (anchor_via_ != kNoVia) {
+      ae.kind = ViaEditKind::kReplace;
+      ae.target = anchor_via_;
+    } else if (old_at_now) {
+      ae.kind = ViaEditKind::kReplace;
+      ae.target = old;
+      anchor_took_old = true;
+    } else {
+      ae.kind = ViaEditKind::kUpsert;
+      ae.target = kNoVia;
+    }
     anchored = true;
   }
   // Steps 3-4: the desired point and its covariance.
   const int goal_edit = n;
   Tkmp::Edit& ge = edits[static_cast<std::size_t>(n++)];
-  ge.kind = old != kNoVia ? ViaEditKind::kReplace : ViaEditKind::kUpsert;
-  ge.target = old;
+  ge.kind = (old != kNoVia && !anchor_took_old) ? ViaEditKind::kReplace : ViaEditKind::kUpsert;
+  ge.target = anchor_took_old ? kNoVia : old;
   ge.via.s.coeffRef(0) = goal.t_via;
   ge.via.mu.segment<3>(tkmp_index::kPos) = goal.ee_position;
   ge.via.mu.segment<3>(tkmp_index::kVel) = goal.ee_velocity;

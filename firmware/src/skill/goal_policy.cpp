@@ -70,6 +70,11 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
     g.velocity = task.contact_velocity;
     g.goal.velocity = kmp::GoalVelocity::kGiven;
     g.goal.ee_velocity = task.contact_velocity / ctx.time_rate;  // d p / d tau
+  } else if (role == hal::TargetRole::kObject) {
+    // A reach arrives: the EE is at rest at the via-point, not flown through at whatever speed the adapted
+    // reference has there.
+    g.goal.velocity = kmp::GoalVelocity::kGiven;
+    g.goal.ee_velocity.setZero();
   }
 
   // Algorithm 1 step 2: the base pose for the new EE target (the preference), then the nearest feasible pose.

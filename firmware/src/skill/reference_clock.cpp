@@ -15,7 +15,7 @@ namespace {
 }  // namespace
 
 ClockTick ReferenceClock::update(const ReferenceSample& now, const ReferenceSample& ahead, double ahead_span,
-                                 const Vec3& ee_measured, double dt) noexcept {
+                                 const Vec3& ee_measured, double dt, double to_hold) noexcept {
   ClockTick t{};
   double cap = nominal_;
   cap = std::min(cap, rate_for(limits_.ee_speed_cap, now.ee_velocity.norm(), nominal_));
@@ -31,6 +31,13 @@ ClockTick ReferenceClock::update(const ReferenceSample& now, const ReferenceSamp
   if (!(lag <= limits_.lag_tolerance)) {  // NaN lag: cap becomes NaN and is stopped below
     cap *= limits_.lag_tolerance / lag;
     t.lag_limited = true;
+  }
+  if (to_hold < kNoHold) {
+    const double brake = std::sqrt(2.0 * limits_.rate_accel * std::max(0.0, to_hold));
+    if (brake < cap) {
+      cap = brake;
+      t.holding = true;
+    }
   }
   if (!std::isfinite(cap) || cap < 0.0) cap = 0.0;  // a non-finite sample: stop the clock (the controller stops too)
   t.rate_cap = cap;

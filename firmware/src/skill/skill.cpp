@@ -114,6 +114,7 @@ Status Skill::start(const SkillInput& in) noexcept {
   clock_limits.lag_tolerance = config_.lag_tolerance;
   clock_.reset(config_.time_rate, clock_limits);
   last_clock_ = ClockTick{};
+  hold_tau_ = ReferenceClock::kNoHold;
   gripper_.set_object_goal(false, task_.pick_position, task_.tau_pick);
   gripper_.set_place_point(task_.place_position);
   // What the reference encodes before any target: a reaching skill plays the demonstration, which passes the
@@ -205,7 +206,10 @@ Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
     ReferenceSample ahead = ref_tau;
     double span = tau_ahead - tau_;
     if (!(span > 0.0) || port_->sample(tau_ahead, ahead) != Status::kOk) span = 0.0;
-    if (!out.faults.reference_error) last_clock_ = clock_.update(ref_tau, ahead, span, ee_measured_, kControlPeriodS);
+    const double to_hold = hold_tau_ < ReferenceClock::kNoHold ? hold_tau_ - tau_ : ReferenceClock::kNoHold;
+    if (!out.faults.reference_error) {
+      last_clock_ = clock_.update(ref_tau, ahead, span, ee_measured_, kControlPeriodS, to_hold);
+    }
   } else {
     last_clock_ = ClockTick{};
   }
@@ -277,6 +281,9 @@ void Skill::take_target(const SkillInput& in, SkillOutput& out) noexcept {
       return;
     }
     ++counters_.updates;
+    // A reaching skill arrives and stays: the clock comes to rest at a reach's via time until the next goal
+    // (reference_clock.hpp); a grasping skill passes a reach at rest and goes on with its task.
+    hold_tau_ = (!config_.grasp && !place && !plan.pick) ? plan.goal.t_via : ReferenceClock::kNoHold;
     if (measure && port_->sample(ctx.tau_anchor, after) == Status::kOk) {
       ev.jump_position = (after.ee_position - before.ee_position).norm();
       ev.jump_velocity = (after.ee_velocity - before.ee_velocity).norm() * clock_.rate();
@@ -299,6 +306,7 @@ void Skill::update(const SkillInput& in, SkillOutput& out) noexcept {
   out.holding = gripper_.holding();
   // 6. The next tick's reference time.
   tau_ += clock_.rate() * kControlPeriodS;
+  if (tau_ > hold_tau_) tau_ = hold_tau_;  // rounding at the end of the braking curve
 }
 
 }  // namespace wbl::skill

@@ -88,7 +88,7 @@ void make_edge_case(SplitMix64& rng, int local, const TaskTiming& timing, Campai
       const bool in_time = rounded(t) + skill::kMinReachLead <= timing.span_end;
       add_move(out, spec, "table", t, table_top_point(rng, kObjectHeightMin, kObjectHeightMax), in_time);
       out.expectation = in_time ? "moved after the place, with time left in the learned span"
-                                : "moved after the place: less than the 2 s reach lead left in the learned span";
+                                : "moved after the place: less than the skill's shortest reach lead left in the span";
       break;
     }
     case EdgeKind::kSameSpotTwice: {

@@ -152,7 +152,7 @@ void RobotRun::on_tick(const rt::TickInfo&, const skill::SkillInput& in, const s
     m.object = Vec3(in.target.x, in.target.y, in.target.z);
     m.object_sequence = in.target.sequence;
   }
-  if (out.goal_event && m.events.size() < m.events.capacity()) m.events.push_back(sim::run::run_event(t, out));
+  if (out.goal_event && m.events.size() < m.events.capacity()) m.events.push_back(sim::run::run_event(t, out, m.run_skill.config.time_rate));
   const sim::run::PlantView view =
       sim::run::measured_view(m.run_skill.config.mount, in, m.object, m.object_sequence, out.holding);
   sim::run::fill_row(m.row, t, m.run_skill.config.mount, in, out, view);

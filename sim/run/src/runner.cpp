@@ -110,7 +110,7 @@ void Runner::tick() noexcept {
   (void)sim_.base_io().write(out_.base);
   (void)sim_.arm_io().write(out_.arm);
   skill_->update(in, out_);
-  if (out_.goal_event) events_.push_back(run_event(t, out_));
+  if (out_.goal_event) events_.push_back(run_event(t, out_, skill_config_.time_rate));
   write_row();
 }
 
@@ -141,11 +141,11 @@ void Runner::write_row() noexcept {
   ++tick_;
 }
 
-RunEvent run_event(double t, const skill::SkillOutput& out) noexcept {
+RunEvent run_event(double t, const skill::SkillOutput& out, double nominal_rate) noexcept {
   RunEvent ev;
   ev.t = t;
   ev.goal = out.event;
-  ev.t_via = t + (out.event.tau_via - out.tau) / std::max(out.time_rate, 1e-9);
+  ev.t_via = t + (out.event.tau_via - out.tau) / std::max(nominal_rate, 1e-9);
   // The object's observations: sequence 1 is the object at the start, sequence k + 2 the scenario's move k.
   if (out.event.role == hal::TargetRole::kObject) ev.move_index = static_cast<int>(out.event.sequence) - 2;
   return ev;

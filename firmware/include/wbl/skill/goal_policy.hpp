@@ -15,7 +15,8 @@
 ///    the faster approach within the speed caps); a via time in the past or outside the T-KMP span is refused
 ///    (never clamped silently);
 ///  - pick velocity: the demonstrated contact velocity [m/s] in run time, given to the T-KMP as d p / d tau =
-///    v / time_rate (the reference plays at time_rate, so the robot passes at v in run time);
+///    v / time_rate (the reference plays at time_rate, so the robot passes at v in run time); a reach arrives at
+///    rest (velocity 0 at its via-point), a place point leaves the velocity free;
 ///  - base pose: the M-KMP pose for the target (Algorithm 1 step 2) is the preference; the base goes to the nearest
 ///    pose whose footprint clears every obstacle by SkillConfig::base_clearance and from which the target lies in
 ///    the arm's reach shell, in front of the arm (wbl/world/base_placement.hpp). A target for which no such pose
@@ -39,8 +40,11 @@ namespace wbl::skill {
 inline constexpr int kObjectGoalId = 0;
 inline constexpr int kPlaceGoalId = 1;
 inline constexpr double kUnchangedTolerance = 0.005;  ///< [m] target moves smaller than this are not changes
-inline constexpr double kMinReachLead = 2.0;          ///< [s] run time: automatic reach via time at least this far
-inline constexpr double kAutoReachSpeed = 0.25;       ///< [m/s] automatic reach via time: distance / this speed
+// Automatic reach via times are short on purpose: a via-point much more than a T-KMP kernel length (2 s) after the
+// update's anchor lets the reference fall back to the demonstration in between and swing out to the target late;
+// the governed reference clock keeps the shorter approach within the speed caps.
+inline constexpr double kMinReachLead = 1.5;          ///< [s] run time: automatic reach via time at least this far
+inline constexpr double kAutoReachSpeed = 0.5;        ///< [m/s] automatic reach via time: distance / this speed
 /// [s] reference time: an automatic reach via time is at least this far before the span end (a via-point closer to
 /// the end makes the KMP overshoot: its kernel has no data beyond the end to hold the reference)
 inline constexpr double kReachSpanEndMargin = 1.0;

@@ -12,7 +12,8 @@
 /// of the reference, not in it), times lag_tolerance / lag when the EE lags its reference by more than
 /// lag_tolerance (a blocked or slowed robot: the reference waits for it, as a phase variable that stops under
 /// perturbation does, Ijspeert et al., Neural Computation 2013). Then r moves toward r_cap by at most
-/// rate_accel x period.
+/// rate_accel x period. A hold point (a reaching skill's reached target, Skill) caps it further by the braking
+/// curve sqrt(2 rate_accel (tau_hold - tau)), so the clock comes to rest exactly there without a step.
 ///
 /// While r stays at r_nominal the reference plays exactly as with a fixed time_rate (same arithmetic).
 #include "wbl/reference_sample.hpp"
@@ -34,6 +35,7 @@ struct ClockTick {
   double rate_cap = 0.0;  ///< [-] the rate the limits allow this tick
   bool speed_limited = false;  ///< a speed cap is below r_nominal
   bool lag_limited = false;    ///< the robot lags the reference by more than lag_tolerance
+  bool holding = false;        ///< braking for (or resting at) a hold point
 };
 
 class ReferenceClock {
@@ -50,8 +52,10 @@ class ReferenceClock {
   /// One update from the reference sample at tau (`now`, velocity still d p / d tau), the sample at tau +
   /// look_ahead (`ahead`), the look-ahead actually used [s] (shorter at the span end; 0 = no ahead sample) and
   /// the measured EE [m, W]. The new rate applies from the next advance of tau.
+  /// `to_hold` [s of tau]: the reference time left to a hold point (infinity: none).
   ClockTick update(const ReferenceSample& now, const ReferenceSample& ahead, double ahead_span,
-                   const Vec3& ee_measured, double dt) noexcept;
+                   const Vec3& ee_measured, double dt, double to_hold = kNoHold) noexcept;
+  static constexpr double kNoHold = 1e300;
 
  private:
   double nominal_ = 1.0;

@@ -211,6 +211,7 @@ class Skill {
   GripperPolicy gripper_{};
   ReferenceClock clock_{};
   ClockTick last_clock_{};
+  double hold_tau_ = ReferenceClock::kNoHold;  ///< [s] tau at which the clock rests (a reaching skill's reach)
   double tau_ = 0.0;
   Vec3 ee_measured_ = Vec3::Zero();
   Vec3 encoded_object_ = Vec3::Zero();

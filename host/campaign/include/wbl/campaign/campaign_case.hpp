@@ -25,7 +25,7 @@ enum class Family : std::uint8_t {
 enum class EdgeKind : std::uint8_t {
   kTwoMoves50ms = 0,    ///< two moves 50 ms apart (reachable)
   kMoveDuringGrasp,     ///< the object nudged 5-25 cm on the table around the learned grasp time (reachable)
-  kMoveAfterPlace,      ///< moved after the learned place time: less than the skill's 2 s reach lead left in the
+  kMoveAfterPlace,      ///< moved after the learned place time: less than the skill's shortest reach lead left in the
                         ///< learned span (unreachable in time)
   kSameSpotTwice,       ///< two moves to the same point (reachable)
   kAboveReach,          ///< open floor, 1.45-1.60 m high: just above the Panda's reach with the hand down

@@ -47,7 +47,9 @@ struct RunRecord {
   PlantTruth plant{};
 };
 
-/// Turns a skill output's goal event into a RunEvent at run time t [s].
-[[nodiscard]] RunEvent run_event(double t, const skill::SkillOutput& out) noexcept;
+/// Turns a skill output's goal event into a RunEvent at run time t [s]. The via time in run time is the person's
+/// schedule: the reference time ahead at the skill's nominal rate (SkillConfig::time_rate), not at this tick's
+/// governed rate (which is 0 while a reaching skill rests at a target).
+[[nodiscard]] RunEvent run_event(double t, const skill::SkillOutput& out, double nominal_rate) noexcept;
 
 }  // namespace wbl::sim::run
