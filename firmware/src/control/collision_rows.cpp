@@ -121,7 +121,7 @@ Status CollisionRowBuilder::build(const BaseVec& base_pose, const kinematics::Ar
     }
   }
   // Arm points against tables (and walls).
-  for (int k = 0; k < kCollisionPointCount; ++k) {
+  for (int k = 0; config_.arm_points && k < kCollisionPointCount; ++k) {
     const VelocityDamper& pd = config_.points[static_cast<std::size_t>(k)];
     const auto frame = static_cast<std::size_t>(kPointFrame[static_cast<std::size_t>(k)]);
     const Vec3 p = r_in_w.position + r_in_w.rotation * frames_r[frame].position;

@@ -122,9 +122,10 @@ Status Controller::configure(const ControllerConfig& c) noexcept {
     return Status::kInvalidConfig;
   }
   if (!(finite_positive(c.level2_gain) && c.level2_gain * c.dt <= 1.0)) return Status::kInvalidConfig;
-  if (c.obstacles.count > 0 && !ok(world::validate(c.obstacles))) return Status::kInvalidConfig;
+  if (!ok(world::validate(c.obstacles))) return Status::kInvalidConfig;
   CollisionRowsConfig collision = c.collision;
   collision.mount = c.mount;
+  collision.arm_points = false;  // only base rows become HQP limits (base_obstacle_box.hpp): build no others
   if (!ok(validate(collision))) return Status::kInvalidConfig;
   if (!finite_positive(c.resync_arm) || !finite_positive(c.resync_base_pos) || !finite_positive(c.resync_base_yaw)) {
     return Status::kInvalidConfig;

@@ -91,22 +91,19 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
   if (world::crosses_a_wall(target.head<2>(), base.head<2>(), config.obstacles)) {
     search_from.head<2>() = target.head<2>();
   }
+  // Unreachable: the caller reports why (the placement's reason, the preference, the novelty).
+  auto unreachable = [&](Status s, world::PlacementReason reason) noexcept {
+    out.placement = reason;
+    out.base_preference = base;
+    out.novelty = g.novelty;
+    return refuse(s, GoalRefusal::kUnreachable);
+  };
   world::PlacementResult placed;
   const Status pst = placement.place(search_from, target, config.obstacles, placed);
-  if (pst != Status::kOk) {
-    if (refusal != nullptr) *refusal = GoalRefusal::kUnreachable;
-    out.placement = placed.reason;  // the caller reports why
-    out.base_preference = base;
-    out.novelty = g.novelty;
-    return pst;
-  }
-  const Eigen::Vector2d here = ctx.base_pose.head<2>(), there = placed.pose.head<2>(), goal = target.head<2>();
+  if (pst != Status::kOk) return unreachable(pst, placed.reason);
+  const world::Vec2 here = ctx.base_pose.head<2>(), there = placed.pose.head<2>(), goal = target.head<2>();
   if (world::crosses_a_wall(here, there, config.obstacles) || world::crosses_a_wall(there, goal, config.obstacles)) {
-    if (refusal != nullptr) *refusal = GoalRefusal::kUnreachable;
-    out.placement = world::PlacementReason::kBeyondAWall;
-    out.base_preference = base;
-    out.novelty = g.novelty;
-    return Status::kOutOfDomain;
+    return unreachable(Status::kOutOfDomain, world::PlacementReason::kBeyondAWall);
   }
   g.goal.base_given = true;
   g.goal.base_pose = placed.pose;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "wbl/control/joint_box.hpp"
+
 namespace wbl::skill {
 namespace {
 
@@ -33,7 +35,9 @@ ClockTick ReferenceClock::update(const ReferenceSample& now, const ReferenceSamp
     t.lag_limited = true;
   }
   if (to_hold < kNoHold) {
-    const double brake = std::sqrt(2.0 * limits_.rate_accel * std::max(0.0, to_hold));
+    // The fastest rate from which the clock still stops at the hold point within rate_accel (the same braking
+    // curve as the joints' position limits).
+    const double brake = control::brake_speed(to_hold, limits_.rate_accel, dt);
     if (brake < cap) {
       cap = brake;
       t.holding = true;

@@ -8,7 +8,6 @@
 namespace wbl::skill {
 namespace {
 
-constexpr double kClockLookAhead = ReferenceClockLimits{}.look_ahead;  // [s] of reference time
 // [m] W: a point no target is near, so the first target of that role always makes an update.
 const Vec3 kNothingEncoded = Vec3::Constant(1e6);
 
@@ -106,13 +105,7 @@ Status Skill::start(const SkillInput& in) noexcept {
   tau_ = task_.tau_begin;
   ee_measured_ = ee.position;
   gripper_.reset(config_.grasp_tolerance, config_.release_tolerance);
-  ReferenceClockLimits clock_limits;
-  clock_limits.ee_speed_cap = config_.ee_speed_cap;
-  clock_limits.base_speed_cap = config_.base_speed_cap;
-  clock_limits.yaw_rate_cap = config_.yaw_rate_cap;
-  clock_limits.rate_accel = config_.rate_accel;
-  clock_limits.lag_tolerance = config_.lag_tolerance;
-  clock_.reset(config_.time_rate, clock_limits);
+  clock_.reset(config_.time_rate, config_.clock);
   last_clock_ = ClockTick{};
   hold_tau_ = ReferenceClock::kNoHold;
   gripper_.set_object_goal(false, task_.pick_position, task_.tau_pick);
@@ -156,7 +149,6 @@ void Skill::count(const SkillOutput& out) noexcept {
   c.max_hqp_iterations = std::max(c.max_hqp_iterations, out.control.hqp_iterations);
   c.clock_speed_limited_ticks += last_clock_.speed_limited ? 1 : 0;
   c.clock_lag_limited_ticks += last_clock_.lag_limited ? 1 : 0;
-  c.min_clock_rate = std::min(c.min_clock_rate, out.time_rate);
 }
 
 Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
@@ -202,7 +194,7 @@ Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
     out.grasped_now = g.grasped_now;
     out.released_now = g.released_now;
     // The clock's rate for the next advance: this sample and one a look-ahead further (clamped to the span).
-    const double tau_ahead = std::min(tau_ + kClockLookAhead, task_.tau_end);
+    const double tau_ahead = std::min(tau_ + config_.clock.look_ahead, task_.tau_end);
     ReferenceSample ahead = ref_tau;
     double span = tau_ahead - tau_;
     if (!(span > 0.0) || port_->sample(tau_ahead, ahead) != Status::kOk) span = 0.0;

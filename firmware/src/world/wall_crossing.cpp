@@ -17,8 +17,8 @@ namespace {
 
 }  // namespace
 
-bool crosses_a_wall(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const ObstacleMap& map) noexcept {
-  const Eigen::Vector2d d = b - a;
+bool crosses_a_wall(const Vec2& a, const Vec2& b, const ObstacleMap& map) noexcept {
+  const Vec2 d = b - a;
   const int n = std::min(std::max(map.count, 0), kObstacleCapacity);
   for (int i = 0; i < n; ++i) {
     const Obstacle& o = map.boxes[static_cast<std::size_t>(i)];

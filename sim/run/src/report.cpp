@@ -417,6 +417,8 @@ std::string summary_markdown(const Summary& s) {
     << "| reference velocity jump at an update | " << fmt("%.2e", s.max_update_jump_velocity) << " m/s |\n"
     << "| max reference step per tick | " << fmt("%.2e", s.max_reference_step) << " m |\n"
     << "| reference past the learned span | " << s.counters.past_span_ticks << " ticks |\n"
+    << "| reference clock slowed by a speed cap / by the robot's lag | " << s.counters.clock_speed_limited_ticks
+    << " / " << s.counters.clock_lag_limited_ticks << " ticks |\n"
     << "| base yaw range actual / learned | " << fmt("%.3f", s.base_yaw_range) << " / " << fmt("%.3f", s.learned_yaw_range)
     << " rad |\n\n";
   o << "Velocities are in run time (the reference's d p / d tau times time_rate). Plots: `overview.svg` (like the "

@@ -63,6 +63,7 @@ struct CollisionRowsConfig {
                                                            {0.12, 0.02, 0.5}}};
   int base_rows_per_obstacle = 2;  ///< nearest distinct vertex pairs per obstacle, in [1, 8]
   bool points_vs_walls = true;     ///< arm points also against walls (always against tables)
+  bool arm_points = true;          ///< false: base rows only (the controller's box limits use no others)
 };
 
 /// kInvalidConfig unless footprint and mount validate, every damper has finite 0 <= d_s < d_i <= 5 m and

@@ -136,7 +136,7 @@ struct ControllerConfig {
   /// obstacle gets a velocity damper (collision.base: influence, security distance, gain) that bounds the base
   /// joints in the HQP box (base_obstacle_box.hpp), so the EE task is solved with the base kept clear.
   world::ObstacleMap obstacles{};
-  /// Footprint and dampers; `collision.mount` is replaced by `mount`. Only the base rows are used.
+  /// Footprint and dampers; `collision.mount` is replaced by `mount`, and only base rows are built.
   CollisionRowsConfig collision{};
 
   [[nodiscard]] static Mat3 default_ee_rotation() noexcept;  ///< hand TCP orientation at q_a,init, base yaw 0

@@ -13,7 +13,8 @@
 /// lag_tolerance (a blocked or slowed robot: the reference waits for it, as a phase variable that stops under
 /// perturbation does, Ijspeert et al., Neural Computation 2013). Then r moves toward r_cap by at most
 /// rate_accel x period. A hold point (a reaching skill's reached target, Skill) caps it further by the braking
-/// curve sqrt(2 rate_accel (tau_hold - tau)), so the clock comes to rest exactly there without a step.
+/// curve toward it (control::brake_speed, about sqrt(2 rate_accel (tau_hold - tau))), so the clock comes to rest
+/// there without a step.
 ///
 /// While r stays at r_nominal the reference plays exactly as with a fixed time_rate (same arithmetic).
 #include "wbl/reference_sample.hpp"

@@ -123,7 +123,6 @@ struct SkillCounters {
   int max_hqp_iterations = 0;
   std::uint64_t clock_speed_limited_ticks = 0;  ///< the reference clock ran below time_rate for a speed cap
   std::uint64_t clock_lag_limited_ticks = 0;    ///< ... because the robot lagged the reference
-  double min_clock_rate = 1e300;                ///< [-] slowest rate of the run
 };
 
 /// Which part of Skill::init failed.

@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "wbl/kinematics/whole_body.hpp"
+#include "wbl/skill/reference_clock.hpp"
 #include "wbl/status.hpp"
 #include "wbl/types.hpp"
 #include "wbl/world/obstacle_map.hpp"
@@ -30,13 +31,9 @@ struct SkillConfig {
   /// [-] reference (T-KMP) time advanced per second of run time, d tau / d t. 1 = the demonstrated pace.
   double time_rate = 1.0;
   /// The governed clock (reference_clock.hpp) slows tau below time_rate where the reference would be faster than
-  /// these caps, and where the EE lags its reference by more than lag_tolerance. Defaults well under the Panda's
-  /// Cartesian 1.7 m/s and the base's 1.5 m/s and 3 rad/s.
-  double ee_speed_cap = 1.0;    ///< [m/s]
-  double base_speed_cap = 1.0;  ///< [m/s]
-  double yaw_rate_cap = 1.0;    ///< [rad/s]
-  double rate_accel = 2.0;      ///< [1/s] largest change of the clock's rate per second
-  double lag_tolerance = 0.05;  ///< [m]
+  /// its speed caps, and where the EE lags its reference by more than its lag tolerance (look_ahead is fixed, not
+  /// a skill-file field).
+  ReferenceClockLimits clock{};
 
   // ---- KMP kernels (eq. 3/4); 0 = the learned model's value ------------------------------------------------------
   // The learned model's kernels fit the demonstrations (T-KMP 0.5 s, M-KMP 0.1 m in the shipped model), but an
@@ -97,15 +94,15 @@ constexpr void visit_skill_fields(Config& c, Visitor&& v) {
   v(FieldSpec{"time_rate", "-", T::kReal, 0.05, 2.0, "reference time per run time (1 = demonstrated pace)"},
     c.time_rate);
   v(FieldSpec{"ee_speed_cap", "m/s", T::kReal, 0.05, 1.7, "reference clock slows above this EE speed"},
-    c.ee_speed_cap);
+    c.clock.ee_speed_cap);
   v(FieldSpec{"base_speed_cap", "m/s", T::kReal, 0.05, 1.5, "reference clock slows above this base speed"},
-    c.base_speed_cap);
+    c.clock.base_speed_cap);
   v(FieldSpec{"yaw_rate_cap", "rad/s", T::kReal, 0.05, 3.0, "reference clock slows above this yaw rate"},
-    c.yaw_rate_cap);
+    c.clock.yaw_rate_cap);
   v(FieldSpec{"rate_accel", "1/s", T::kReal, 0.1, 100.0, "largest change of the reference clock's rate per s"},
-    c.rate_accel);
+    c.clock.rate_accel);
   v(FieldSpec{"lag_tolerance", "m", T::kReal, 0.005, 1.0, "EE lag behind its reference that slows the clock"},
-    c.lag_tolerance);
+    c.clock.lag_tolerance);
   v(FieldSpec{"tkmp_length_scale", "s", T::kReal, 0.0, 60.0, "T-KMP kernel length (0 = the model's)"},
     c.tkmp_length_scale);
   v(FieldSpec{"mkmp_length_scale", "m", T::kReal, 0.0, 10.0, "M-KMP kernel length (0 = the model's)"},
