@@ -29,7 +29,7 @@ include(WblOptionalDeps)
 
 # ---- Build flags, on targets only ------------------------------------------------------------------------------------
 # -ffp-contract=off: no FMA contraction anywhere, so simulation runs are bit-identical across build types and the
-# header-inlined Box2D math matches the library's (robot_sim.md §3.2).
+# header-inlined Box2D math matches the library's (Box2D 2.4 manual).
 add_library(wbl_build_options INTERFACE)
 add_library(wbl::build_options ALIAS wbl_build_options)
 target_compile_options(wbl_build_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off

@@ -1,4 +1,4 @@
-// KMP benchmarks (issue 2 item 3): init, via-point insertion + re-solve (typical and worst case), mean query,
+// KMP benchmarks: init, via-point insertion + re-solve (typical and worst case), mean query,
 // covariance query and ReactiveReference::set_goal, for N = 50, 100, 200 reference points, O = 9 (T-KMP layout).
 // Run: build/<dir>/host/bench/wbl_bench_kmp --benchmark_counters_tabular=true
 // Synthetic reference: 26 s demo (the project's timeline), smooth sinusoids, GMR-like covariance ~1e-4 m^2,

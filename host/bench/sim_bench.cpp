@@ -1,5 +1,5 @@
 // Simulation speed: a whole scenario at 1 kHz (physics + Algorithm 1 + controller/HQP), logging on and off, and
-// the plant alone. Target (issue 4): the 31 s reactive pick-and-place in <= 0.5 s wall (>= 60x real time).
+// the plant alone. Target: the 31 s reactive pick-and-place in <= 0.5 s wall (>= 60x real time).
 // Run: build/<preset>/host/bench/wbl_bench_sim [--benchmark_repetitions=3]
 #include <benchmark/benchmark.h>
 

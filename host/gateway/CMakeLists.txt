@@ -1,4 +1,4 @@
-# Gateway emulator: the simulator behind the gateway CAN protocol (issue 5). Library + standalone `wbl_gateway`;
+# Gateway emulator: the simulator behind the gateway CAN protocol. Library + standalone `wbl_gateway`;
 # the `wbl gateway` subcommand (host/cli/cmd_gateway.cpp) calls the same gateway_main().
 if(NOT TARGET wbl_hal_socketcan OR NOT TARGET wbl_sim)
   return()

@@ -70,7 +70,7 @@ const BaseTwist& BaseShaper::update(hal::TimeUs now_us, double dt_s) noexcept {
   }
   double wz = std::clamp(out_.wz + dw, -cfg_.max_angular_speed, cfg_.max_angular_speed);
   if (std::abs(out_.wz + dw) > cfg_.max_angular_speed) faults_.speed_limited = true;
-  // Exactly-zero components are applied at once (limitCommand quirk, robot_sim.md §2.2).
+  // Exactly-zero components are applied at once (limitCommand quirk, Robotnik summit_xl_controller).
   if (cmd_.vx == 0.0) vx = 0.0;
   if (cmd_.vy == 0.0) vy = 0.0;
   if (cmd_.wz == 0.0) wz = 0.0;

@@ -13,7 +13,7 @@ namespace panda = kinematics::panda;
 
 namespace {
 
-/// Counts base-vs-obstacle contacts and the largest normal impulse (robot_sim.md §3.1: the listener, not the
+/// Counts base-vs-obstacle contacts and the largest normal impulse (Box2D 2.4 manual: the listener, not the
 /// contact list, sees transient contacts).
 class ContactCounter final : public b2ContactListener {
  public:
@@ -79,7 +79,7 @@ Status SimConfig::validate() const noexcept {
   if (!(std::isfinite(arm_lag_s) && arm_lag_s >= 0.0)) return Status::kInvalidConfig;
   if (!ok(shaper.validate()) || !ok(kinematics::validate(mount))) return Status::kInvalidConfig;
   if (!base_start.allFinite() || !object_start.allFinite()) return Status::kInvalidConfig;
-  // Box2D is float32: keep the scene near the origin (robot_sim.md §3.2, quantization).
+  // Box2D is float32: keep the scene near the origin (Box2D 2.4 manual, quantization).
   if (std::abs(base_start[0]) > 20.0 || std::abs(base_start[1]) > 20.0) return Status::kInvalidConfig;
   for (int j = 0; j < kArmDof; ++j) {
     if (!(arm_start[j] >= panda::kQMin[j] && arm_start[j] <= panda::kQMax[j])) return Status::kInvalidConfig;
@@ -235,7 +235,7 @@ void Simulator::step() noexcept {
   const double dt = double(cfg_.step_us) * 1e-6;
 
   // 1) Base: command shaping, then a deadbeat velocity law with the impulse clamped to the actuator force limit
-  //    (robot_sim.md §6.3: unbounded impulses would push a table with 143 kN).
+  //    (measured in this simulator: unbounded impulses would push a table with 143 kN).
   const BaseTwist& sp = shaper_.update(clock_.now_us(), dt);
   // Body twist -> world velocity at the END-of-step heading, so the odometry (read after the step, in B) equals the
   // set-point while turning (with the start heading the body-frame velocity lags by wz*dt rad).

@@ -1,4 +1,4 @@
-# CAN protocol, safety logic, SocketCAN HAL and gateway tests (issue 5).
+# CAN protocol, safety logic, SocketCAN HAL and gateway tests.
 if(NOT TARGET wbl_hal_socketcan)
   return()
 endif()

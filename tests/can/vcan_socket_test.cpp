@@ -173,7 +173,7 @@ TEST(VcanSocket, KernelDropsAreDetectedFromTheCumulativeOverflowCounter) {
 }
 
 TEST(VcanSocket, EnobufsIsRetriedABoundedNumberOfTimesThenReportedBusy) {
-  // Plain vcan never returns ENOBUFS; a rate-limiting qdisc makes the TX queue fill (can_rt.md §1.7).
+  // Plain vcan never returns ENOBUFS; a rate-limiting qdisc makes the TX queue fill (Linux tc-tbf).
   const std::string dev = wbl::test::can_iface();
   sc::CanSocket tx;
   auto c = wbl::test::socket_config(dev);

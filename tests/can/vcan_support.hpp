@@ -1,5 +1,5 @@
 #pragma once
-// Skip/require policy of the vcan tests (ros2_socketcan pattern, can_rt.md §1.10): without a kernel vcan the tests
+// Skip/require policy of the vcan tests (the ros2_socketcan pattern): without a kernel vcan the tests
 // skip with a message, unless CI=true or WBL_REQUIRE_VCAN=1, where they fail. The interface comes from
 // WBL_CAN_IFACE (default vcan0; tools/can/uml_run.sh sets it inside user-mode Linux).
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-/// Issue 3 item 6: our HQP against the paper's solver (ALGLIB QP-BLEIC, two sequential QPs with A_0 x = A_0 x0*) on
+/// Our HQP against the paper's solver (ALGLIB QP-BLEIC, two sequential QPs with A_0 x = A_0 x0*) on
 /// 100,000 seeded random problems of the project stack (60k level-0-reachable, 40k saturated), plus the KKT oracle on
 /// every one of our answers. Where the two disagree the KKT residuals of both say who is off.
 #include <gtest/gtest.h>

@@ -1,10 +1,11 @@
 #pragma once
 /// @file kdl_panda_oracle.hpp
 /// Test oracle: the mobile Panda as an Orocos KDL chain (KDL 1.5.1, Debian liborocos-kdl-dev), built from the raw
-/// DH numbers of robot_sim.md §1.1 with KDL's own frame algebra (Frame::DH_Craig1989 etc.), independent of the
+/// DH numbers of Franka FCI docs with KDL's own frame algebra (Frame::DH_Craig1989 etc.), independent of the
 /// firmware implementation.
 ///
-/// MDH mapping (robot_sim.md §4.2 pitfall): KDL applies a segment's joint motion *before* its f_tip, while Craig's
+/// MDH mapping (Orocos KDL Frame::DH_Craig1989 pitfall): KDL applies a segment's joint motion *before* its f_tip,
+/// while Craig's
 /// MDH row applies RotX(alpha_{i-1}) TransX(a_{i-1}) *before* RotZ(theta_i). So each MDH row i becomes two segments:
 /// a fixed segment with f_tip = DH_Craig1989(a_{i-1}, alpha_{i-1}, 0, 0) = RotX(alpha) TransX(a), then a RotZ joint
 /// segment with f_tip = TransZ(d_i). The joint segment's tip is then exactly MDH frame i (so link inertias given in
@@ -23,7 +24,7 @@ struct KdlDhRow {
   double a, alpha, d;
 };
 
-// robot_sim.md §1.1, typed in again on purpose (not taken from firmware tables).
+// Franka FCI docs, typed in again on purpose (not taken from firmware tables).
 inline const std::array<KdlDhRow, 7> kKdlPandaDh{{{0.0, 0.0, 0.333},
                                                   {0.0, -M_PI / 2, 0.0},
                                                   {0.0, M_PI / 2, 0.316},

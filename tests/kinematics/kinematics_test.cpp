@@ -1,5 +1,6 @@
 // Kinematics of the mobile Panda against independent oracles: Orocos KDL (10,000+ seeded random configurations),
-// central finite differences of the FK, and the measured FK reference values of robot_sim.md §1.5.
+// central finite differences of the FK, and FK reference values computed once with this project's FK and with Orocos
+// KDL.
 #include <gtest/gtest.h>
 
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -72,7 +73,7 @@ TEST(PandaLimits, TablesAreConsistentAndReadyPoseIsInside) {
   for (double a : kin::mobile_base::kAccMax) EXPECT_GT(a, 0.0);
 }
 
-// robot_sim.md §1.5 (hand-rolled MDH and KDL, 6 significant digits).
+// reference values computed with this project's FK and with Orocos KDL (hand-rolled MDH and KDL, 6 significant digits).
 TEST(PandaFk, FlangeAndHandTcpMatchResearchReferenceValues) {
   struct Case {
     const char* name;

@@ -1,6 +1,7 @@
 #pragma once
 // Independent dense implementation of KMP eq. 3/4 (test oracle; dynamic Eigen is allowed here). Written from the
-// formulas in kmp.md §1 in robInfLib notation (kh = 1/(2 l^2)), building the whole (N+M)-point system explicitly
+// formulas in Huang et al., IJRR 2019 in robInfLib notation (kh = 1/(2 l^2)), building the whole (N+M)-point system
+// explicitly
 // and solving it with Eigen's LLT: no Schur complement, no sparsity, no cutoff, no caching.
 #include <Eigen/Dense>
 #include <cmath>

@@ -192,7 +192,8 @@ TEST_F(KmpTest, FiniteDifferenceKernelMatchesOracleAndAnalyticKernelClosely) {
     expect_matches(o, 1e-9, false);
     expect_matches(o, 5e-6, true);
   }
-  // Same reference, analytic vs FD derivative kernel: velocities agree to ~dt-order (kmp.md §1: 6e-3 / 12).
+  // Same reference, analytic vs FD derivative kernel: velocities agree to ~dt-order (Huang et al., IJRR 2019: 6e-3 /
+  // 12).
   for (double t : {1.0, 4.2, 8.9}) {
     TestTkmp::Input s;
     s(0) = t;

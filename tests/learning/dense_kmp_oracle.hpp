@@ -3,7 +3,7 @@
 /// Test oracle: a dense, textbook KMP mean (paper eq. 3) with an optional affine prior, written with dynamic Eigen
 /// (allowed in test oracles only) and independent of the firmware implementation. Kernel k(a,b) =
 /// exp(-||a-b||^2 / (2 l^2)); for time input with `pairs` > 0 the output layout is [p (pairs), v (pairs), plain]
-/// with the analytic derivative kernel (kmp.md §1).
+/// with the analytic derivative kernel (Huang et al., IJRR 2019).
 #include <Eigen/Cholesky>
 #include <Eigen/Dense>
 #include <cmath>

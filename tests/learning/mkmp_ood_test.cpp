@@ -1,4 +1,4 @@
-// Issue 2 item 9: the M-KMP outside the demonstration region (kmp.md §9), on the shipped model.
+// the M-KMP outside the demonstration region (wbl/learning/learn.hpp), on the shipped model.
 //
 // Target grid (table top, grasp height z = 0.93 m, 5 cm spacing, 7 x 37 = 259 targets):
 //   x in [3.45, 3.75] m: 5-35 cm from the table's near edge (x = 3.40). The demos pick and place at 29-33 cm; the
@@ -141,7 +141,8 @@ TEST(MkmpOutOfRegion, FarFromTheDemosThePredictionIsThePriorNotTheOrigin) {
     const Vec3 b = with.mean(p);
     EXPECT_LT((b - prior).norm(), 1e-6) << p.transpose();
     EXPECT_LE(demos::shoulder_distance(sc, b, p), sc.arm_reach) << p.transpose();
-    // A zero-prior KMP has decayed to the world origin there (kmp.md §9): the target is metres out of reach.
+    // A zero-prior KMP has decayed to the world origin there (wbl/learning/learn.hpp): the target is metres out of
+    // reach.
     const Vec3 b0 = without.mean(p);
     EXPECT_LT(b0.norm(), 1e-3) << p.transpose();
     EXPECT_GT(demos::shoulder_distance(sc, b0, p), 2.0) << p.transpose();

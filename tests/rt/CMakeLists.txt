@@ -13,7 +13,7 @@ if(TARGET wbl_sim_run)
   endif()
 endif()
 
-# Per-tick instruction budget with callgrind (issue 6 item 3b): every shipped scenario through the simulator's
+# Per-tick instruction budget with callgrind: every shipped scenario through the simulator's
 # runner, and the production robot tick (async reactive update) on the synthetic task. Budgets: <= 100,000
 # instructions per normal tick; <= 2,000,000 per tick that runs a reactive update inside it. The simulator's runner
 # runs set_goal inside its (simulated, not real-time) tick, so its update ticks are reported, not limited; the robot

@@ -1,4 +1,4 @@
-// Closed-loop acceptance of the paper's experiments in simulation (issue 4 item 7): the shipped scenarios with the
+// Closed-loop acceptance of the paper's experiments in simulation: the shipped scenarios with the
 // shipped default model through Algorithm 1 (ReactiveReference) + the whole-body controller + the Box2D plant.
 // Each scenario runs once per process (cached); the numbers are printed so the test output documents them.
 #include <gtest/gtest.h>

@@ -1,4 +1,5 @@
-// Robotnik limitCommand shaping (robot_sim.md §2.2): acceleration on the linear norm, speed on the norm, yaw rate
+// Robotnik limitCommand shaping (Robotnik summit_xl_controller): acceleration on the linear norm, speed on the norm,
+// yaw rate
 // separately, exact zeros applied at once, wheel-speed rescale, watchdog.
 #include <gtest/gtest.h>
 

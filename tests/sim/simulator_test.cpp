@@ -145,7 +145,8 @@ TEST(Simulator, ArmHoldsWithoutCommandsAndOnHold) {
 TEST(Simulator, EeAtTheReadyPoseIsTheHandTcpInW) {
   Simulator s;
   ASSERT_EQ(s.configure(SimConfig::defaults()), Status::kOk);
-  // robot_sim.md §1.5: hand TCP (0.306891, 0, 0.486882) in R; R at (0.3875, 0, 0.508) in B.
+  // reference values computed with this project's FK and with Orocos KDL: hand TCP (0.306891, 0, 0.486882) in R; R at
+  // (0.3875, 0, 0.508) in B.
   EXPECT_NEAR(s.ee_position()[0], 0.306891 + 0.3875, 1e-6);
   EXPECT_NEAR(s.ee_position()[1], 0.0, 1e-9);
   EXPECT_NEAR(s.ee_position()[2], 0.486882 + 0.508, 1e-6);

@@ -1,6 +1,6 @@
 #pragma once
 /// @file alloc_guard.hpp
-/// Two independent allocation detectors for "no heap after init" tests (aesthetics.md §4-5):
+/// Two independent allocation detectors for "no heap after init" tests (README, "Allocation"):
 ///  (a) a malloc-family interposer in this test binary (sees Eigen, the STL, operator new), armed per thread;
 ///  (b) Eigen's own run-time guard (EIGEN_RUNTIME_NO_MALLOC), live in Release through the project eigen_assert hook.
 /// Usage:

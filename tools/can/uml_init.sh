@@ -1,6 +1,6 @@
 #!/bin/bash
 # PID 1 inside user-mode Linux (booted by tools/can/uml_run.sh). Never exits: it writes the command's exit status to
-# $WBL_UML_DIR/status and powers off (if PID 1 exited, the UML kernel would panic, can_rt.md §5.3).
+# $WBL_UML_DIR/status and powers off (if PID 1 exited, the UML kernel would panic, user-mode Linux docs).
 export PATH=/usr/sbin:/usr/bin:/sbin:/bin
 dir=${WBL_UML_DIR:?}
 log=$dir/guest.log

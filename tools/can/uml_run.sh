@@ -51,7 +51,7 @@ tunables=glibc.cpu.hwcaps=-AVX,-AVX2,-AVX512F,-AVX512VL,-AVX512BW,-AVX512DQ,-AVX
 # UML keeps its RAM in a file under TMPDIR: put it where there is room.
 export TMPDIR=${WBL_UML_TMPDIR:-/dev/shm}
 start=$(date +%s.%N)
-# taskset: UML is uniprocessor; pinning makes its syscall cost steadier (can_rt.md §5.1).
+# taskset: UML is uniprocessor; pinning makes its syscall cost steadier (user-mode Linux docs).
 pin=()
 command -v taskset >/dev/null && [ "$(nproc)" -gt 1 ] && pin=(taskset -c 1)
 LD_PRELOAD=$shim timeout --kill-after=10 "$timeout_s" "${pin[@]}" "$uml" mem=256M rootfstype=hostfs rootflags=/ rw \

@@ -203,7 +203,7 @@ Status CanSocket::receive(RxFrame* out, std::size_t cap, std::size_t& n) noexcep
       } else if (c->cmsg_type == SO_RXQ_OVFL) {
         std::uint32_t dropcount = 0;
         std::memcpy(&dropcount, CMSG_DATA(c), sizeof(dropcount));
-        // Cumulative per socket, reported on the next delivered frame: count the increase (can_rt.md §1.6).
+        // Cumulative per socket, reported on the next delivered frame: count the increase (Linux can.rst, SO_RXQ_OVFL).
         stats_.rx_dropped += static_cast<std::uint32_t>(dropcount - last_dropcount_);
         last_dropcount_ = dropcount;
       }

@@ -61,7 +61,7 @@ struct JointLimits {
   JointVec ddq_min;  ///< [m/s^2, m/s^2, rad/s^2 | rad/s^2]
   JointVec ddq_max;
 
-  /// Panda (robot_sim.md §1.3) + base (1.5 m/s, 3 rad/s, 3 m/s^2, 3 rad/s^2). The base's linear limits are applied
+  /// Panda (Franka FCI docs) + base (1.5 m/s, 3 rad/s, 3 m/s^2, 3 rad/s^2). The base's linear limits are applied
   /// per world axis scaled by 1/sqrt(2), so the body-frame speed (any heading) stays within 1.5 m/s and 3 m/s^2.
   [[nodiscard]] static JointLimits panda_on_mobile_base() noexcept;
 };

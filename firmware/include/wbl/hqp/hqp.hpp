@@ -10,7 +10,8 @@
 /// Level k's optimum is carried to level k+1 as (a) the bounds that are strongly active at level k (non-zero
 /// multiplier) become fixed, and (b) the remaining freedom is the nullspace of A_k within the previous freedom. The
 /// level's residual is kept as it is: an unreachable (saturated) level never turns into an infeasible equality
-/// (hqp.md §1, §4.5). Algorithm: primal active set on the box, one orthonormal nullspace basis per level,
+/// (Kanoun et al., IEEE T-RO 2011; Escande et al., IJRR 2014). Algorithm: primal active set on the box, one
+/// orthonormal nullspace basis per level,
 /// hand-written Householder QR (no Eigen decompositions, no heap, no exceptions); a level whose A Z has full column
 /// rank (the usual level 2) takes its steps by the range-space method instead. See detail/solver_impl.hpp.
 ///

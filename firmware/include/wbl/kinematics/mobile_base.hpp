@@ -1,7 +1,7 @@
 #pragma once
 /// @file mobile_base.hpp
 /// Holonomic base (Robotnik SUMMIT-XL STEEL, mecanum) limits used by the controller's box constraints
-/// (project brief; robot_sim.md §2.1 / Robotnik limitCommand: 1.5 m/s, 3 rad/s, 3 m/s^2, 3 rad/s^2).
+/// (Robotnik summit_xl_controller, limitCommand: 1.5 m/s, 3 rad/s, 3 m/s^2, 3 rad/s^2).
 #include <array>
 
 #include "wbl/config.hpp"

@@ -1,8 +1,8 @@
 #pragma once
 /// @file panda.hpp
 /// Franka Emika Panda (FER) kinematic data and joint-space limits as constexpr tables
-/// (research notes robot_sim.md §1.1-§1.3; sources: Franka FCI docs "Robot and interface specifications",
-/// frankaemika/franka_description). Panda values, not FR3 (they differ, robot_sim.md §1.3).
+/// (sources: Franka FCI docs "Robot and interface specifications",
+/// frankaemika/franka_description). Panda values, not FR3 (they differ; Franka FCI docs).
 #include <array>
 
 #include "wbl/config.hpp"
@@ -21,7 +21,7 @@ struct MdhRow {
 
 inline constexpr double kPi = 3.14159265358979323846;
 
-/// Rows for joints 1..7 (robot_sim.md §1.1).
+/// Rows for joints 1..7 (Franka FCI docs).
 inline constexpr std::array<MdhRow, kArmDof> kMdh{{
     {0.0, 0.333, 1.0, 0.0, 0.0},
     {0.0, 0.0, 0.0, -1.0, -kPi / 2},
@@ -32,7 +32,7 @@ inline constexpr std::array<MdhRow, kArmDof> kMdh{{
     {0.088, 0.0, 0.0, 1.0, kPi / 2},
 }};
 
-/// Flange (link8) = frame 7 * TransZ(kFlangeD) (robot_sim.md §1.1, last row: a = 0, alpha = 0, theta = 0).
+/// Flange (link8) = frame 7 * TransZ(kFlangeD) (Franka FCI docs, last row: a = 0, alpha = 0, theta = 0).
 inline constexpr double kFlangeD = 0.107;  ///< [m]
 
 /// Franka Hand TCP = flange * RotZ(kHandYaw) * TransZ(kHandTcpZ) (franka_description franka_hand_arguments.xacro:
@@ -58,7 +58,7 @@ inline constexpr double kDtauMax = 1000.0;
 /// Cartesian EE translation speed limit [m/s] (FCI "Limits for Panda": p_dot max 1.7 m/s).
 inline constexpr double kCartesianSpeedMax = 1.7;
 
-/// libfranka "ready" pose, the project's q_a,init (robot_sim.md §1.4).
+/// libfranka "ready" pose, the project's q_a,init (libfranka examples).
 inline constexpr ArmArray kQReady{0.0, -kPi / 4, 0.0, -3 * kPi / 4, 0.0, kPi / 2, kPi / 4};
 
 }  // namespace wbl::kinematics::panda

@@ -28,15 +28,15 @@ struct Pose {
 
 /// Which point of the arm the pose/Jacobian refers to.
 enum class Tip : std::uint8_t {
-  kFlange = 0,   ///< link8 (flange), robot_sim.md §1.1
-  kHandTcp = 1,  ///< Franka Hand TCP: the project EE (robot_sim.md §1.2)
+  kFlange = 0,   ///< link8 (flange), Franka FCI docs
+  kHandTcp = 1,  ///< Franka Hand TCP: the project EE (Franka FCI docs, Franka Hand)
 };
 
 /// Arm mounting on the base: position of R in B [m]; R's axes are parallel to B's.
 struct MountConfig {
   double x = 0.3875;  ///< [m] paper §3.2.1
   double y = 0.0;     ///< [m]
-  double z = 0.508;   ///< [m] robot_sim.md §1.7 (estimate; a configuration value)
+  double z = 0.508;   ///< [m] an estimate of the MOCA mount; a configuration value
 };
 
 /// Finite and within +-5 m; otherwise kInvalidConfig.

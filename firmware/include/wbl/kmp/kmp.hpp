@@ -12,13 +12,14 @@
 ///
 /// Kernel. k(a,b) = exp(-||a-b||^2 / (2 l^2)). DerivPairs = 0: extended kernel k(a,b) I_O (M-KMP).
 /// DerivPairs = P > 0 (time input only): output layout [p (P), v (P), plain (O-2P)] with v = dp/dt, block
-///   [[k I, dk/dtb I, 0], [dk/dta I, d2k/dta dtb I, 0], [0, 0, k I]]   (kmp.md §1, the T-KMP [p, v, b] layout)
+///   [[k I, dk/dtb I, 0], [dk/dta I, d2k/dta dtb I, 0], [0, 0, k I]]   (Huang et al., IJRR 2019, the T-KMP [p, v, b]
+/// layout)
 /// using the ANALYTIC derivative kernel by default (exact derivative covariance, one exp per kernel evaluation);
 /// DerivativeKernel::kFiniteDifference selects the robInfLib forward-difference kernel (fd_dt = 1e-3 s, 3 exps).
 ///
 /// Structure (why an insertion fits in a tick). At init: A = K_ref + lambda Sigma_ref is factorised A = L L^T
 /// (own LLT), alpha0 = A^-1 (mu - f0) is solved with the factor, and L^-1 is stored (O(n^3), n = N O; init only).
-/// A via set is applied against this ORIGINAL base system by a Schur complement (kmp.md §3), in the
+/// A via set is applied against this ORIGINAL base system by a Schur complement (Huang et al., IJRR 2019), in the
 /// square-root form (sums of squares: S stays accurate although it is ~1e-4 of C, eq. 4's cancellation):
 ///   F_m = L^-1 B_m (B_m = kernel columns of via m; cached per via), S = C + lambda Sigma_via - F^T F
 ///   (M x M, M <= O*ViaCapacity, LLT), alpha_via = S^-1 (y_via - B^T alpha0), alpha_ref = alpha0 - L^-T (F alpha_via).

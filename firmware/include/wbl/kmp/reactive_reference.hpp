@@ -16,7 +16,8 @@
 /// t_now is outside the span or another via-point lies within anchor_min_separation of t_now (that via-point
 /// already pins the reference there; two pinned points closer than that would fight).
 ///
-/// Variances ("pass" = the paper's 1e-6). KMP variances are relative to the GMR covariance (kmp.md §3): the paper
+/// Variances ("pass" = the paper's 1e-6). KMP variances are relative to the GMR covariance (Huang et al., IJRR 2019):
+/// the paper
 /// used 1e-6 in cm-scale units; in SI units (Sigma_ref ~ 1e-4 m^2) 1e-6 misses the via by ~1.5 cm, so the
 /// defaults are 1e-10 (m^2, (m/s)^2, rad^2): the miss is ~1e-6 of the displacement, and the Schur complement stays
 /// well conditioned in double (cond ~ 1e10 worst case). "Don't care" rows are dropped, never given 1e6.

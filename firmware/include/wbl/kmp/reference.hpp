@@ -34,7 +34,8 @@ struct KmpHyperParams {
   double lambda2 = 1.0;       ///< covariance regulariser, eq. 4: (N/lambda2)(k** - k* (K + lambda2 Sigma)^-1 k*^T)
 };
 
-/// Affine prior mean f0(s) = offset + gain * s for a residual KMP (kmp.md §9). The KMP learns mu_n - f0(s_n) and
+/// Affine prior mean f0(s) = offset + gain * s for a residual KMP (wbl/learning/learn.hpp). The KMP learns mu_n -
+/// f0(s_n) and
 /// predicts f0(s*) + KMP(s*), so far from the reference inputs the prediction reverts to f0 instead of the world
 /// origin. Used for the M-KMP (EE position [m, W] -> base pose [x m, y m, yaw rad, W]); the learning tools fit it.
 /// The ReferenceSet and via-points stay in raw output units: the Kmp subtracts f0 itself.

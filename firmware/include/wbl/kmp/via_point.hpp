@@ -8,7 +8,7 @@
 namespace wbl::kmp {
 
 /// Observation mask: bit r set = output row r of the via-point is constrained. Rows not set are "don't care" and
-/// are dropped from the system (a partial observation, kmp.md §3) instead of being given a huge variance.
+/// are dropped from the system (a partial observation, Huang et al., IJRR 2019) instead of being given a huge variance.
 using ObservedMask = std::uint32_t;
 inline constexpr ObservedMask kAllObserved = 0xFFFFFFFFu;
 
@@ -26,7 +26,8 @@ struct ViaPoint {
   static_assert(OutputDim <= 32, "ObservedMask has 32 bits");
   Eigen::Matrix<double, InputDim, 1> s = Eigen::Matrix<double, InputDim, 1>::Zero();     ///< input (T-KMP: t [s])
   Eigen::Matrix<double, OutputDim, 1> mu = Eigen::Matrix<double, OutputDim, 1>::Zero();  ///< desired output
-  /// Output covariance [output units^2]. NOTE: relative to the GMR Sigma of the reference (kmp.md §3 units
+  /// Output covariance [output units^2]. NOTE: relative to the GMR Sigma of the reference (Huang et al., IJRR 2019
+  /// units
   /// pitfall): with SI units (Sigma_ref ~ 1e-4 m^2) use <= 1e-9 to pass within 1 mm, not the paper's 1e-6.
   Eigen::Matrix<double, OutputDim, OutputDim> sigma = Eigen::Matrix<double, OutputDim, OutputDim>::Identity() * 1e-9;
   ObservedMask observed = kAllObserved;  ///< rows to constrain (see above)

@@ -42,7 +42,7 @@ struct ModelImage {
   TkmpReferenceSet tkmp{};           ///< time [s] -> [EE p (m), EE v (m/s), base x, y (m), yaw (rad)], W
   kmp::KmpHyperParams mkmp_hyper{};  ///< length scale [m], lambda1, lambda2
   MkmpReferenceSet mkmp{};           ///< EE position [m, W] -> base pose [m, m, rad, W]; raw (not residual) units
-  MkmpPrior mkmp_prior{};            ///< affine prior f0(EE) for the residual M-KMP (kmp.md §9)
+  MkmpPrior mkmp_prior{};            ///< affine prior f0(EE) for the residual M-KMP (wbl/learning/learn.hpp)
   TaskMetadata task{};
 };
 

@@ -6,7 +6,7 @@
 ///
 /// Bus: one CAN FD bus, 1 Mbit/s arbitration, 5 Mbit/s data (BRS). Safety/liveness frames (STOP, CLEAR, heartbeats)
 /// are classic CAN so that any node, including a classic-only e-stop node, can produce them; the cyclic command and
-/// state frames are CAN FD with BRS (the 7-joint arm at 1 kHz does not fit classic CAN, can_rt.md §2.7).
+/// state frames are CAN FD with BRS (the 7-joint arm at 1 kHz does not fit classic CAN, ISO 11898-1 frame sizes).
 /// Signals: little-endian (DBC "@1"), start bit = bit index of the LSB, physical = raw * factor + offset.
 #include <array>
 #include <cstdint>

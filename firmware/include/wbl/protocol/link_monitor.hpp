@@ -30,7 +30,7 @@
 
 namespace wbl::protocol {
 
-inline constexpr hal::TimeUs kMaxStopLatencyUs = 5'000;  ///< [us] issue 5: safe stop within 5 ms
+inline constexpr hal::TimeUs kMaxStopLatencyUs = 5'000;  ///< [us] safe stop within 5 ms
 
 /// Fault bits (also sent in CTRL_HEARTBEAT FAULTS).
 namespace link_fault {

@@ -1,6 +1,6 @@
 #pragma once
 /// @file base_shaper.hpp
-/// The real base's command shaping (Robotnik SummitXLController::limitCommand, robot_sim.md §2.2): linear
+/// The real base's command shaping (Robotnik SummitXLController::limitCommand): linear
 /// acceleration clipped on the norm of (vx, vy), then linear speed on the same norm; yaw rate clipped separately; a
 /// component commanded exactly 0 is applied at once (no deceleration ramp); wheel-speed rescale; command watchdog.
 #include "wbl/hal/messages.hpp"

@@ -39,7 +39,7 @@ enum class ArmModel : std::uint8_t {
 
 struct SimConfig {
   hal::TimeUs step_us = 1000;              ///< [us] fixed physics/control step
-  int velocity_iterations = 8;             ///< Box2D solver iterations (robot_sim.md §3.1)
+  int velocity_iterations = 8;             ///< Box2D solver iterations (Box2D 2.4 manual)
   int position_iterations = 3;
   // Base
   double base_length = 0.72;               ///< [m] footprint along x_B

@@ -2,7 +2,7 @@
 /// @file generator.hpp
 /// Synthetic human whole-body demonstrations of the paper's pick-and-place (§3.1): the subject walks from the
 /// origin to the table, turns, picks the bottle at A with the right hand without stopping, places it at B, and
-/// stands. No public recording of this task exists (kmp.md §8), so the project ships these as its default data.
+/// stands. No public recording of this task exists (as of 2026), so the project ships these as its default data.
 ///
 /// Model of a demonstration (all signals are jets, see jet.hpp, so velocities are exact derivatives):
 ///  * Base (= pelvis shifted back by arm_mount_x along the heading) follows a C2 quintic-Hermite path through

@@ -19,8 +19,8 @@ struct Scene {
   Vec3 place_b{3.73, 0.97, 0.93};   ///< [m] place point B at the grasp height, frame W
   // Robot geometry (MOCA): arm link0 frame R at (arm_mount_x, 0, arm_mount_z) in B, axes parallel to B.
   double arm_mount_x = 0.3875;   ///< [m] paper §3.2.1: pelvis -> R, base = pelvis shifted back along the heading
-  double arm_mount_z = 0.508;    ///< [m] robot_sim.md §1.7
-  double shoulder_height = 0.333;///< [m] joint-2 origin above link0 (robot_sim.md §1.6)
+  double arm_mount_z = 0.508;    ///< [m] an estimate of the MOCA mount
+  double shoulder_height = 0.333;///< [m] joint-2 origin above link0 (Franka FCI docs, DH d1)
   double arm_reach = 0.855;      ///< [m] max shoulder -> EE distance used for feasibility (datasheet reach)
   double footprint_length = 0.72;///< [m] base footprint along x_B, centred on the base origin
   double footprint_width = 0.58; ///< [m] base footprint along y_B

@@ -21,7 +21,7 @@
 /// arc-length spacing (at most mkmp_max_points, so the inputs are spread in space, not piled up where the EE
 /// rests); mu_n, Sigma_n are the GMR mean and law-of-total-covariance of the base there.
 ///
-/// M-KMP prior (issue item 9, kmp.md §9). An RBF-kernel KMP decays to its prior mean far from the data (zero:
+/// M-KMP prior. An RBF-kernel KMP decays to its prior mean far from the data (zero:
 /// the world origin). The prior here is the demonstrated relative pose between target and base during the
 /// manipulation (samples in [t_pick - w, t_place + w] of every demo):
 ///   f0(EE) = [EE_x, EE_y, 0] + c,   c = mean over those samples of (base - [EE_x, EE_y, 0])

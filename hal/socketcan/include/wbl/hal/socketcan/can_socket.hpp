@@ -1,6 +1,7 @@
 #pragma once
 /// @file can_socket.hpp
-/// Linux SocketCAN raw socket (can_rt.md §1): CAN_RAW, non-blocking, CAN FD (CAN_RAW_FD_FRAMES, with the
+/// Linux SocketCAN raw socket (Linux Documentation/networking/can.rst): CAN_RAW, non-blocking, CAN FD
+/// (CAN_RAW_FD_FRAMES, with the
 /// ENOPROTOOPT / MTU fallback to classic), exact single-ID filters (mask includes EFF and RTR bits, so they are
 /// fast-pathed and never match EFF/RTR frames), error frames (CAN_RAW_ERR_FILTER), receive timestamps
 /// (SO_TIMESTAMPNS), kernel drop detection (SO_RXQ_OVFL: cumulative, compared with the previous value), batched

@@ -1,6 +1,6 @@
 #pragma once
 /// @file memory_bus.hpp
-/// An in-process CAN bus for socket-free tests (the Lely VirtualCanController idea, can_rt.md §0): every frame one
+/// An in-process CAN bus for socket-free tests (the Lely CANopen VirtualCanController idea): every frame one
 /// endpoint sends is queued at every other endpoint (no loopback to the sender), in order, in fixed rings.
 #include <array>
 #include <cstddef>
