@@ -12,7 +12,7 @@ function(wbl_firmware_component name)
   add_library(wbl_fw_${name} STATIC ${_src})
   add_library(wbl::fw_${name} ALIAS wbl_fw_${name})
   target_include_directories(wbl_fw_${name} PUBLIC
-    $<BUILD_INTERFACE:${WBL_FIRMWARE_INCLUDE_DIR}> $<BUILD_INTERFACE:${WBL_HAL_INCLUDE_DIR}> $<INSTALL_INTERFACE:include>)
+    $<BUILD_INTERFACE:${WBL_FIRMWARE_INCLUDE_DIR}> $<INSTALL_INTERFACE:include>)
   target_link_libraries(wbl_fw_${name} PUBLIC wbl::eigen PRIVATE wbl::build_options)
   foreach(_d IN LISTS ARG_DEPS)
     target_link_libraries(wbl_fw_${name} PUBLIC wbl_fw_${_d})
@@ -29,7 +29,6 @@ function(wbl_firmware_component name)
 endfunction()
 
 set(WBL_FIRMWARE_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include)
-set(WBL_HAL_INCLUDE_DIR ${PROJECT_SOURCE_DIR}/hal/include)
 
 # core first (everything depends on it), then the other components in alphabetical order.
 add_subdirectory(src/core)

@@ -11,5 +11,6 @@ target_link_libraries(wbl_sim PUBLIC wbl::hal wbl::fw_kinematics wbl::fw_dynamic
 # wbl::sim_run — scenario files, the Algorithm-1 closed loop (firmware KMP + controller on the simulator), the
 # per-tick log, summary and plots. Built only once the firmware components it wires together exist.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/run/CMakeLists.txt)
+  add_subdirectory(plot)
   add_subdirectory(run)
 endif()
