@@ -180,6 +180,10 @@ int cmd_run(int argc, char** argv) {
                 sc.dynamic_arm ? "dynamic" : "kinematic", sc.moves.size(), out_dir.c_str());
     std::fflush(stdout);
   }
+  if (!sim::run::prepare_output_dir(out_dir, &err)) {  // found now, not after the run
+    std::fprintf(stderr, "wbl run: %s\n", err.c_str());
+    return 2;
+  }
   if (hal_arg == "socketcan") return run_on_robot(sc, *model, iface_arg, lockstep, async_update, out_dir, quiet);
   auto runner = std::make_unique<sim::run::Runner>();
   sim::run::RunOptions run_opts{};

@@ -18,16 +18,18 @@ std::string scenarios_dir() {
   namespace fs = std::filesystem;
   for (const char* base : {".", WBL_SOURCE_DIR}) {
     const fs::path p = fs::path(base) / "host/data/scenarios";
-    if (fs::is_directory(p)) return p.lexically_normal().string();
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) return p.lexically_normal().string();
   }
   return (fs::path(WBL_SOURCE_DIR) / "host/data/scenarios").string();
 }
 
 std::string resolve_scenario(const std::string& arg) {
   namespace fs = std::filesystem;
-  if (fs::exists(arg)) return arg;
+  std::error_code ec;  // a name too long or unreadable is not an exception: load_scenario reports it
+  if (fs::exists(arg, ec)) return arg;
   const fs::path p = fs::path(scenarios_dir()) / (arg + ".scn");
-  if (fs::exists(p)) return p.string();
+  if (fs::exists(p, ec)) return p.string();
   return arg;  // load_scenario reports "cannot open"
 }
 

@@ -12,9 +12,11 @@ enum ExitCode : int {
   kExitPass = 0,          ///< done; for commands that check something (run, scenarios): every check passed
   kExitChecksFailed = 1,  ///< the command ran to the end but a check failed (a target missed, an invalid file listed)
   kExitUsage = 2,         ///< usage or input error: unknown option, missing argument, unreadable or invalid input
+  kExitInternal = 3,      ///< an exception reached main (a bug): reported on stderr, never an abort
 };
 inline constexpr const char* kExitStatusHelp =
-    "exit status: 0 = passed, 1 = checks failed (the run or listing completed), 2 = usage or input error\n";
+    "exit status: 0 = passed, 1 = checks failed (the run or listing completed), 2 = usage or input error,\n"
+    "3 = internal error (reported)\n";
 
 struct Command {
   const char* name;     ///< subcommand word

@@ -2,6 +2,7 @@
 // (or `wbl <command> --help`) shows one command's options, `wbl --version` the project version (CMake's).
 #include <cstdio>
 #include <cstring>
+#include <exception>
 
 #include "commands.hpp"
 
@@ -33,7 +34,9 @@ const wbl::cli::Command* find(const char* name) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int dispatch(int argc, char** argv) {
   using namespace wbl::cli;
   if (argc < 2) {
     usage(stderr);
@@ -63,4 +66,19 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "wbl: unknown command '%s'\n\n", a);
   usage(stderr);
   return kExitUsage;
+}
+
+}  // namespace
+
+/// Every command runs behind one catch: an exception (a bug, or the C++ library refusing something the checks
+/// missed) is reported with the command's name and exit status 3, never an abort.
+int main(int argc, char** argv) {
+  try {
+    return dispatch(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wbl %s: internal error: %s\n", argc > 1 ? argv[1] : "", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "wbl %s: internal error (unknown exception)\n", argc > 1 ? argv[1] : "");
+  }
+  return wbl::cli::kExitInternal;
 }

@@ -230,6 +230,7 @@ ScenarioResult parse_scenario(const std::string& text, const std::string& file) 
       s.skill = resolve(file, val);
     } else if (key == "object_start" || key == "base_start") {
       good = parse_numbers(c, key, w, 0, 3, v3) && (w.size() == 3 || c.fail(key, "expected exactly 3 numbers"));
+      (key == "object_start" ? s.object_start_line : s.base_start_line) = c.line;
       if (good && key == "object_start") {
         s.object_start = Vec3(v3[0], v3[1], v3[2]);
         good = position_ok(c, key, s.object_start);
@@ -448,10 +449,10 @@ bool check_world(const Scenario& s, const skill::SkillConfig& config, std::strin
     const world::Obstacle& b = m.boxes[static_cast<std::size_t>(i)];
     const std::string which = (b.kind == world::ObstacleKind::kWall ? "wall " : "table ") + std::to_string(i);
     if (footprint_overlaps(s.base_start, config.footprint, b)) {
-      return fail(0, "base_start", "the base footprint at (" + num(s.base_start[0]) + ", " + num(s.base_start[1]) +
+      return fail(s.base_start_line, "base_start", "the base footprint at (" + num(s.base_start[0]) + ", " + num(s.base_start[1]) +
                                        ") overlaps " + which);
     }
-    if (inside_box(s.object_start, b)) return fail(0, "object_start", "inside " + which + " (below its top)");
+    if (inside_box(s.object_start, b)) return fail(s.object_start_line, "object_start", "inside " + which + " (below its top)");
     if (s.has_place && inside_box(s.place, b)) return fail(s.place_line, "place", "inside " + which + " (below its top)");
     for (const auto& mv : s.moves) {
       if (inside_box(mv.position, b)) return fail(mv.line, "move", "target inside " + which + " (below its top)");

@@ -6,6 +6,9 @@
 #   basics:  wbl --version is the project version of CMakeLists.txt; wbl help <command> is <command> --help;
 #            the exit codes: 0 help/version, 2 for no command, an unknown command, an unknown option, a missing
 #            scenario; wbl --help documents 0, 1 and 2.
+#   bad_input: `wbl run` on bad files, paths, scenario fields and outputs: each refused at once with exit 2 and
+#            the message naming the file (and line and field), before anything is simulated; never an abort
+#            (exit >= 128) or a hang (each call under `timeout 20`).
 set -uo pipefail
 wbl=$1 src=$2 mode=$3
 fail=0
@@ -23,6 +26,56 @@ commands=$("$wbl" --help | sed -n '/^commands:/,/^$/p' | awk 'NF >= 2 && $1 != "
 [ -n "$commands" ] || bad "wbl --help lists no commands"
 
 case "$mode" in
+bad_input)
+  tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+  cd "$tmp" || exit 2
+  # refused <case> <message part> <args...>: exit 2, the message on stderr, nothing simulated.
+  refused() {
+    local what=$1 want=$2; shift 2
+    local out rc
+    out=$(timeout 20 "$wbl" run "$@" --quiet 2>&1 >/dev/null); rc=$?
+    if [ $rc -ne 2 ]; then bad "$what: exit $rc, expected 2 ($out)"; return; fi
+    case "$out" in *"$want"*) ok "$what: $out" ;; *) bad "$what: message '$out' lacks '$want'" ;; esac
+    [ ! -e "$tmp/out/x/log.csv" ] || bad "$what: a log was written"
+  }
+  scn() { printf 'name = x\nduration = 0.2\nobject_start = 3.687 0.423 0.93\n%s\n' "$1" > x.scn; }
+  long=$(printf 'a%.0s' $(seq 300))
+  mkdir adir; mkfifo afifo
+  refused "/dev/zero as the scenario" "/dev/zero: not a regular file" /dev/zero
+  refused "a directory as the scenario" "adir: not a regular file" adir
+  refused "a FIFO as the scenario (no wait)" "afifo: not a regular file" afifo
+  refused "a 300-character scenario name" "File name too long" "$long.scn"
+  scn ""
+  refused "a directory as --model" "adir: the model file is a directory" x.scn --model adir
+  refused "/dev/zero as --model" "/dev/zero: the model file is a character device" x.scn --model /dev/zero
+  refused "a 300-character --model" "File name too long" x.scn --model "$long"
+  refused "an --out under a file" "cannot create the output folder (Not a directory)" x.scn --out /dev/null/x
+  refused "a 300-character --out" "File name too long" x.scn --out "$long"
+  scn "base_start = 0 0 1e39"
+  refused "base_start yaw 1e39" "x.scn:4: base_start yaw: 1e+39 rad is outside" x.scn
+  scn "base_start = 0 0 1e20"
+  refused "base_start yaw 1e20" "x.scn:4: base_start yaw: 1e+20 rad is outside" x.scn
+  scn "base_start = 3.7 0.4 0"
+  refused "base_start inside the table" "x.scn:4: base_start: the base footprint at (3.7, 0.4) overlaps table 0" x.scn
+  printf 'name = x\nduration = 0.2\nobject_start = 3.7 0.4 0.5\n' > x.scn
+  refused "object_start inside the table" "x.scn:3: object_start: inside table 0 (below its top)" x.scn
+  scn "tkmp_length_scale = 1e-6"
+  refused "a T-KMP kernel too short for the model" "x.scn:4: skill configuration: kernel length does not fit the model's reference points, field tkmp_length_scale" x.scn
+  scn "duration = 5"
+  refused "a key given twice" "x.scn:4: duration: given twice" x.scn
+  scn "move = 0.1 1 0.5 1
+move = 0.1 1.2 0.5 1"
+  refused "two moves at one time" "x.scn:5: move: time 0.1 s is not after the previous move's" x.scn
+  scn "move = 0.5 1 0.5 1"
+  refused "a move after the end of the run" "x.scn:4: move time: 0.5 s is not before the end of the run" x.scn
+  printf 'name = ../../x\nduration = 0.2\n' > x.scn
+  refused "a name that is a path" "x.scn:1: name: must be one word" x.scn
+  # Accepted: CR-only line ends and a UTF-8 byte-order mark.
+  printf '\xef\xbb\xbfname = x\rduration = 0.2\robject_start = 3.687 0.423 0.93\r' > cr.scn
+  timeout 20 "$wbl" run cr.scn --quiet --out "$tmp/cr" >/dev/null 2>&1; rc=$?
+  [ $rc -le 1 ] && [ -f "$tmp/cr/log.csv" ] && ok "CR-only line ends and a BOM are read (exit $rc)" ||
+    bad "CR-only / BOM scenario: exit $rc"
+  ;;
 options)
   for c in $commands; do
     files=$(sources_of "$c")

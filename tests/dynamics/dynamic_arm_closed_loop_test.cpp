@@ -46,7 +46,8 @@ Result run(const Scenario& sc) {
   Result out;
   out.summary = summarize(r);
   out.hash = r.hash().value();
-  for (const TickRow& row : r.log().rows()) {
+  for (std::size_t i = 0; i < r.log().size(); ++i) {
+    const TickRow row = r.log()[i];
     for (int j = 0; j < kArmDof; ++j) out.max_lag = std::max(out.max_lag, std::fabs(row[k_qc1 + j] - row[k_q1 + j]));
   }
   const Summary& s = out.summary;

@@ -9,12 +9,16 @@
 #include "wbl/kinematics/panda.hpp"
 #include "wbl/sim/run/report.hpp"
 
+#include <cstdlib>
+#include <string>
+
 namespace wbl::sim::run {
 namespace {
 
 /// A short, quiet run: the robot stands at the origin with the arm at the ready pose, the reference on it.
 struct Fake {
   Scenario scenario;
+  std::vector<TickRow> rows;  ///< what the tests edit; record() logs them
   TickLog log;
   RunRecord rec;
   Fake() {
@@ -38,14 +42,21 @@ struct Fake {
       r[k_time_rate] = 1.0;
       for (int i = 0; i < 3; ++i) r[k_ref_px + i] = r[k_ee_px + i] = ee.position[i];
       for (int j = 0; j < kArmDof; ++j) r[k_q1 + j] = r[k_qc1 + j] = q[j];
-      log.push(r);
+      rows.push_back(r);
     }
-    rec.ticks = log.size();
+    rec.ticks = rows.size();
   }
-  TickRow& row(std::size_t k) { return const_cast<TickRow&>(log[k]); }
-  std::vector<std::string> failed() const {
+  TickRow& row(std::size_t k) { return rows[k]; }
+  /// The record with the rows as they are now.
+  const RunRecord& record(std::size_t memory_rows = TickLog::kDefaultMemoryRows) {
+    log.reserve(rows.size(), memory_rows);
+    for (const TickRow& r : rows) (void)log.push(r);
+    rec.ticks = log.size();
+    return rec;
+  }
+  std::vector<std::string> failed() {
     std::vector<std::string> names;
-    for (const Check& c : summarize(rec).checks) {
+    for (const Check& c : summarize(record()).checks) {
       if (!c.pass) names.push_back(c.name);
     }
     return names;
@@ -54,10 +65,43 @@ struct Fake {
 
 using Names = std::vector<std::string>;
 
+/// The quiet run held for `rows` ticks.
+void lengthen(Fake& f, std::size_t rows) {
+  while (f.rows.size() < rows) {
+    TickRow r = f.rows.back();
+    r[k_t] += 1e-3;
+    r[k_tau] += 1e-3;
+    f.rows.push_back(r);
+  }
+  f.scenario.duration = 1e-3 * double(rows);
+}
+
+TEST(ReportChecks, ATickLogThatLostRowsFailsTheRunNamingTheCause) {
+  Fake f;
+  lengthen(f, 10 + TickLog::kBlockRows + 100);  // one block must go to the spill file
+  const char* old = std::getenv("TMPDIR");
+  const std::string saved = old != nullptr ? old : "";
+  ::setenv("TMPDIR", "/nonexistent-wbl-dir", 1);
+  const Summary s = summarize(f.record(10));  // 10 rows in memory, the rest would go to the spill file
+  if (old != nullptr) {
+    ::setenv("TMPDIR", saved.c_str(), 1);
+  } else {
+    ::unsetenv("TMPDIR");
+  }
+  EXPECT_FALSE(s.success());
+  ASSERT_FALSE(s.failures.empty());
+  bool named = false;
+  for (const std::string& m : s.failures) named = named || m.find("tick log spill file: cannot create it") != std::string::npos;
+  EXPECT_TRUE(named);
+  Fake g;
+  lengthen(g, 10 + TickLog::kBlockRows + 100);
+  EXPECT_TRUE(summarize(g.record(10)).success());  // the same rows spilled to a working file pass
+}
+
 TEST(ReportChecks, AQuietRunPassesEveryCheck) {
   Fake f;
   EXPECT_EQ(f.failed(), Names{});
-  EXPECT_TRUE(summarize(f.rec).success());
+  EXPECT_TRUE(summarize(f.record()).success());
 }
 
 TEST(ReportChecks, ATickWithTheBaseFootprintOverATableFails) {
@@ -75,7 +119,7 @@ TEST(ReportChecks, TheHandBelowATableTopWhileOverItFails) {
   // A table under the hand whose top is above the hand TCP (at 0.995 m) but below the flange.
   f.rec.config.obstacles.boxes[0] = world::Obstacle{0.6, 0.8, -0.1, 0.1, 1.05, world::ObstacleKind::kTable};
   f.rec.config.obstacles.count = 1;
-  const Summary s = summarize(f.rec);
+  const Summary s = summarize(f.record());
   EXPECT_EQ(f.failed(), Names{"hand height over a table top"});
   EXPECT_LT(s.min_hand_table_height, 0.0);
   EXPECT_NE(s.min_hand_point.find("hand TCP"), std::string::npos) << s.min_hand_point;
@@ -127,7 +171,7 @@ TEST(ReportChecks, APickIsJudgedAtItsViaTimeAndAReplacedTargetIsNotRequired) {
   pick.goal.sequence = 3;
   pick.goal.pick = true;
   pick.goal.velocity = Vec3(0.05, 0.16, 0.07);
-  pick.goal.target = Vec3(f.log[0][k_ee_px], f.log[0][k_ee_py], f.log[0][k_ee_pz]);
+  pick.goal.target = Vec3(f.rows[0][k_ee_px], f.rows[0][k_ee_py], f.rows[0][k_ee_pz]);
   f.rec.events = {first, pick};
   // The EE passes the pick target at the contact velocity at 0.6 s, the gripper closes there, opens at 0.9 s
   // (perception reports the object at the target).
@@ -136,8 +180,8 @@ TEST(ReportChecks, APickIsJudgedAtItsViaTimeAndAReplacedTargetIsNotRequired) {
     if (k >= 600) f.row(k)[k_gripper] = k < 900 ? 1.0 : 0.0;
   }
   for (int i = 0; i < 3; ++i) f.row(600)[k_ee_vx + i] = pick.goal.velocity[i];
-  f.rec.task.place_position = Vec3(f.log[0][k_ee_px], f.log[0][k_ee_py], 0.9);
-  Summary s = summarize(f.rec);
+  f.rec.task.place_position = Vec3(f.rows[0][k_ee_px], f.rows[0][k_ee_py], 0.9);
+  Summary s = summarize(f.record());
   ASSERT_EQ(s.targets.size(), 2u);
   EXPECT_FALSE(s.targets[0].required) << "replaced before its via time";
   EXPECT_TRUE(s.targets[1].required);
@@ -229,7 +273,7 @@ TEST(ReportChecks, SummaryJsonIsValidJsonEvenWithNonFiniteValues) {
   Fake f;
   f.row(5)[k_ee_vx] = std::nan("");
   f.row(6)[k_ref_px] = INFINITY;
-  const Summary s = summarize(f.rec);
+  const Summary s = summarize(f.record());
   const std::string j = summary_json(s);
   EXPECT_TRUE(Json{j}.document()) << j.substr(0, 400);
   EXPECT_EQ(j.find("nan"), std::string::npos);

@@ -120,8 +120,8 @@ TEST(ScenarioParser, BadOverridesAreRefusedByTheSkillFieldTableWithTheLine) {
 
 TEST(ScenarioParser, TheWorldCheckRefusesABaseStartInsideATableAndTargetsInsideObstacles) {
   const BadCase cases[] = {
-      {"name = a\nduration = 9\nbase_start = 3.8 0.5 0\n", "bad.scn: base_start: the base footprint at (3.8, 0.5) overlaps table 0"},
-      {"name = a\nduration = 9\nobject_start = 3.8 0.5 0.5\n", "bad.scn: object_start: inside table 0"},
+      {"name = a\nduration = 9\nbase_start = 3.8 0.5 0\n", "bad.scn:3: base_start: the base footprint at (3.8, 0.5) overlaps table 0"},
+      {"name = a\nduration = 9\nobject_start = 3.8 0.5 0.5\n", "bad.scn:3: object_start: inside table 0"},
       {"name = a\nduration = 9\nmove = 1 3.8 0.5 0.3\n", "bad.scn:3: move: target inside table 0"},
       {"name = a\nduration = 9\nplace = 5.6 0 1\n", "bad.scn:3: place: inside wall 4"},
   };

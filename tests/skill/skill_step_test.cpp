@@ -64,6 +64,51 @@ TEST_F(Fixture, InitNamesTheStageAndTheFieldThatFailed) {
   EXPECT_EQ(e.stage, InitStage::kTkmp);
 }
 
+TEST_F(Fixture, KernelLengthOverridesTheModelCannotCarryAreRefusedNamingTheFieldAndRange) {
+  const auto& t = image().tkmp;
+  const double spacing = (t.points[static_cast<std::size_t>(t.count - 1)].s(0) - t.points[0].s(0)) / (t.count - 1);
+  struct Case {
+    const char* field;
+    double tkmp, mkmp;
+  };
+  const Case cases[] = {
+      {"tkmp_length_scale", 0.2 * spacing, 0.0},   // below spacing / 4: no trajectory between the points
+      {"tkmp_length_scale", 1e-6, 0.0},
+      {"mkmp_length_scale", 0.0, 1e-4},            // below 1 mm
+  };
+  for (const Case& c : cases) {
+    SkillConfig cfg = syn::skill_config();
+    cfg.tkmp_length_scale = c.tkmp;
+    cfg.mkmp_length_scale = c.mkmp;
+    InitError e;
+    EXPECT_EQ(skill->init(cfg, image(), *tkmp, *mkmp, &e), Status::kInvalidConfig) << c.field;
+    EXPECT_EQ(e.stage, InitStage::kConfig);
+    EXPECT_EQ(e.config.problem, SkillProblem::kKernelLengthForModel);
+    EXPECT_STREQ(e.config.field, c.field);
+    EXPECT_LT(e.config.min, e.config.max);
+    EXPECT_FALSE(skill->ready());
+  }
+  SkillConfig fits = syn::skill_config();
+  fits.tkmp_length_scale = spacing;  // at the spacing: accepted
+  fits.mkmp_length_scale = 0.3;
+  EXPECT_EQ(skill->init(fits, image(), *tkmp, *mkmp), Status::kOk);
+}
+
+TEST_F(Fixture, AnEeSpeedCapBelowTheDemonstratedPickVelocityIsRefused) {
+  const double pick_speed = image().task.contact_velocity.norm();
+  ASSERT_GT(pick_speed, 0.05);  // the synthetic task picks moving, so a cap below it exists in the field's range
+  SkillConfig cfg = syn::skill_config();
+  cfg.grasp = true;
+  cfg.clock.ee_speed_cap = 0.5 * pick_speed;
+  InitError e;
+  EXPECT_EQ(skill->init(cfg, image(), *tkmp, *mkmp, &e), Status::kInvalidConfig);
+  EXPECT_EQ(e.stage, InitStage::kConfig);
+  EXPECT_STREQ(e.config.field, "ee_speed_cap");
+  EXPECT_DOUBLE_EQ(e.config.min, pick_speed);
+  cfg.grasp = false;  // a reaching skill never asks for the pick velocity
+  EXPECT_EQ(skill->init(cfg, image(), *tkmp, *mkmp, &e), Status::kOk);
+}
+
 TEST_F(Fixture, AStepBeforeStartIsTheSafeCommand) {
   ASSERT_EQ(skill->init(syn::skill_config(), image(), *tkmp, *mkmp), Status::kOk);
   SkillOutput out;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "wbl/kinematics/whole_body.hpp"
+#include "wbl/model/plausibility.hpp"
 
 namespace wbl::skill {
 namespace {
@@ -28,6 +29,66 @@ const Vec3 kNothingEncoded = Vec3::Constant(1e6);
 
 }  // namespace
 
+namespace {
+
+/// The configuration against the model: the EE speed cap admits the demonstrated pick velocity, and kernel-length
+/// overrides obey the rule the model parser applies to the model's own lengths
+/// (model/plausibility.hpp): the T-KMP's at least kMinLengthToSpacing x the reference spacing span / (N - 1) (below
+/// it the mean falls back to the prior between reference points) and at most kMaxLengthToExtent x the span; the
+/// M-KMP's at least kMinMkmpLength and at most kMaxLengthToExtent x the largest distance between its inputs.
+Status check_against_model(const SkillConfig& config, const model::ModelImage& model, SkillError* err) noexcept {
+  namespace pl = model::plausible;
+  auto refuse = [err](const char* field, double lo, double hi, double found) noexcept {
+    if (err != nullptr) {
+      *err = SkillError{};
+      err->problem = SkillProblem::kKernelLengthForModel;
+      err->field = field;
+      err->min = lo;
+      err->max = hi;
+      err->found = found;
+    }
+    return Status::kInvalidConfig;
+  };
+  // The demonstrated pick velocity is every pick's goal velocity (goal_policy.cpp): a cap below it could never be
+  // met at the via time (the governed clock would slow the pick instead), so the configuration is refused.
+  const double pick_speed = model.task.contact_velocity.norm();
+  if (config.grasp && config.clock.ee_speed_cap < pick_speed) {
+    if (err != nullptr) {
+      *err = SkillError{};
+      err->problem = SkillProblem::kOutOfRange;
+      err->field = "ee_speed_cap";
+      err->min = pick_speed;
+      err->max = model::plausible::kMaxEeSpeed;
+      err->found = config.clock.ee_speed_cap;
+    }
+    return Status::kInvalidConfig;
+  }
+  const auto& t = model.tkmp;
+  if (config.tkmp_length_scale > 0.0 && t.count >= 2) {
+    const double span = t.points[static_cast<std::size_t>(t.count - 1)].s(0) - t.points[0].s(0);
+    const double lo = std::max(pl::kMinTkmpLength, pl::kMinLengthToSpacing * span / (t.count - 1));
+    const double hi = pl::kMaxLengthToExtent * span;
+    const double l = config.tkmp_length_scale;
+    if (!(l >= lo && l <= hi)) return refuse("tkmp_length_scale", lo, hi, l);
+  }
+  const auto& m = model.mkmp;
+  if (config.mkmp_length_scale > 0.0 && m.count >= 2) {
+    double extent = 0.0;
+    for (int i = 0; i < m.count; ++i) {
+      for (int j = 0; j < i; ++j) {
+        extent = std::max(extent, (m.points[static_cast<std::size_t>(i)].s - m.points[static_cast<std::size_t>(j)].s).norm());
+      }
+    }
+    const double lo = pl::kMinMkmpLength;
+    const double hi = extent > 0.0 ? pl::kMaxLengthToExtent * extent : 1e300;
+    const double l = config.mkmp_length_scale;
+    if (!(l >= lo && l <= hi)) return refuse("mkmp_length_scale", lo, hi, l);
+  }
+  return Status::kOk;
+}
+
+}  // namespace
+
 Status Skill::init(const SkillConfig& config, const model::ModelImage& model, kmp::Tkmp& tkmp, kmp::Mkmp& mkmp,
                    InitError* err) noexcept {
   auto fail = [err, this](InitStage stage, Status s) noexcept {
@@ -44,6 +105,9 @@ Status Skill::init(const SkillConfig& config, const model::ModelImage& model, km
   SkillError ce;
   if (const Status s = validate(config, &ce); s != Status::kOk) {
     if (err != nullptr) err->config = ce;
+    return fail(InitStage::kConfig, s);
+  }
+  if (const Status s = check_against_model(config, model, err != nullptr ? &err->config : nullptr); s != Status::kOk) {
     return fail(InitStage::kConfig, s);
   }
   kmp::KmpConfig tcfg{};

@@ -10,6 +10,7 @@
 #include "wbl/rt/async_reference.hpp"
 #include "wbl/rt/fake_clock.hpp"
 #include "wbl/rt/posix_rt.hpp"
+#include "wbl/sim/run/init_text.hpp"
 #include "wbl/sim/run/row_writer.hpp"
 #include "wbl/sim/run/runner.hpp"
 #include "wbl/sim/scenario_perception.hpp"
@@ -85,8 +86,7 @@ bool RobotRun::setup(const sim::Scenario& scenario, const sim::run::ModelData& m
   m.skill = std::make_unique<skill::Skill>();
   skill::InitError ie;
   if (const Status st = m.skill->init(m.run_skill.config, model.image, *m.tkmp, *m.mkmp, &ie); !ok(st)) {
-    std::string msg = std::string(to_string(ie.stage)) + " (" + model.path + "): " + to_string(st);
-    if (ie.stage == skill::InitStage::kConfig) msg += std::string(", field ") + ie.config.field;
+    std::string msg = sim::run::describe(ie, model.path, &m.scenario);
     return fail(msg);
   }
   if (options.async_update) {
@@ -124,7 +124,7 @@ bool RobotRun::setup(const sim::Scenario& scenario, const sim::run::ModelData& m
   lc.max_ticks = static_cast<std::int64_t>(std::llround(m.scenario.duration / kControlPeriodS));
   if (!ok(m.loop.configure(lc))) return fail("loop configuration");
   log_.clear();
-  if (options.keep_log) log_.reserve(static_cast<std::size_t>(lc.max_ticks));
+  if (options.keep_log) log_.reserve_in_memory(static_cast<std::size_t>(lc.max_ticks));  // no file I/O here
   hash_ = sim::run::LogHash{};
   m.events.clear();
   m.events.reserve(m.scenario.moves.size() + 4);
@@ -163,7 +163,7 @@ void RobotRun::on_tick(const rt::TickInfo&, const skill::SkillInput& in, const s
   }
   m.row[sim::run::k_touching] = touching ? 1.0 : 0.0;
   hash_.add(m.row);
-  if (m.options.keep_log && log_.size() < log_.rows().capacity()) log_.push(m.row);
+  if (m.options.keep_log) (void)log_.push(m.row);  // refused past the reserved rows
 }
 
 sim::run::RunRecord RobotRun::record() const {

@@ -51,47 +51,6 @@ struct Range {
   bool valid() const { return lo <= hi; }
 };
 
-/// Keeps the first/last point and, per bucket, the min and max in time order: lines keep their envelope.
-void decimate(const std::vector<double>& x, const std::vector<double>& y, int max_pts, std::vector<double>& ox,
-              std::vector<double>& oy) {
-  const size_t n = std::min(x.size(), y.size());
-  if (n <= size_t(max_pts) || max_pts < 8) {
-    ox.assign(x.begin(), x.begin() + long(n));
-    oy.assign(y.begin(), y.begin() + long(n));
-    return;
-  }
-  const size_t buckets = size_t(max_pts / 2);
-  const double per = double(n) / double(buckets);
-  ox.clear();
-  oy.clear();
-  for (size_t b = 0; b < buckets; ++b) {
-    const size_t i0 = size_t(double(b) * per), i1 = std::min(n, size_t(double(b + 1) * per));
-    if (i0 >= i1) continue;
-    size_t imin = i0, imax = i0;
-    bool has_nan = false;
-    for (size_t i = i0; i < i1; ++i) {
-      if (!std::isfinite(y[i])) {
-        has_nan = true;
-        continue;
-      }
-      if (!std::isfinite(y[imin]) || y[i] < y[imin]) imin = i;
-      if (!std::isfinite(y[imax]) || y[i] > y[imax]) imax = i;
-    }
-    const size_t a = std::min(imin, imax), c = std::max(imin, imax);
-    ox.push_back(x[a]);
-    oy.push_back(y[a]);
-    if (c != a) {
-      ox.push_back(x[c]);
-      oy.push_back(y[c]);
-    }
-    if (has_nan) {
-      ox.push_back(x[i1 - 1]);
-      oy.push_back(std::numeric_limits<double>::quiet_NaN());
-    }
-  }
-  ox.push_back(x[n - 1]);
-  oy.push_back(y[n - 1]);
-}
 
 void draw_marker(std::ostringstream& o, double px, double py, const Marker& m) {
   const std::string fill = m.filled ? m.color : "white";
@@ -300,6 +259,47 @@ void render_axes(std::ostringstream& o, const Axes& ax, double ox, double oy, do
 }
 
 }  // namespace
+
+void decimate(const std::vector<double>& x, const std::vector<double>& y, int max_pts, std::vector<double>& ox,
+              std::vector<double>& oy) {
+  const size_t n = std::min(x.size(), y.size());
+  if (n <= size_t(max_pts) || max_pts < 8) {
+    ox.assign(x.begin(), x.begin() + long(n));
+    oy.assign(y.begin(), y.begin() + long(n));
+    return;
+  }
+  const size_t buckets = size_t(max_pts / 2);
+  const double per = double(n) / double(buckets);
+  ox.clear();
+  oy.clear();
+  for (size_t b = 0; b < buckets; ++b) {
+    const size_t i0 = size_t(double(b) * per), i1 = std::min(n, size_t(double(b + 1) * per));
+    if (i0 >= i1) continue;
+    size_t imin = i0, imax = i0;
+    bool has_nan = false;
+    for (size_t i = i0; i < i1; ++i) {
+      if (!std::isfinite(y[i])) {
+        has_nan = true;
+        continue;
+      }
+      if (!std::isfinite(y[imin]) || y[i] < y[imin]) imin = i;
+      if (!std::isfinite(y[imax]) || y[i] > y[imax]) imax = i;
+    }
+    const size_t a = std::min(imin, imax), c = std::max(imin, imax);
+    ox.push_back(x[a]);
+    oy.push_back(y[a]);
+    if (c != a) {
+      ox.push_back(x[c]);
+      oy.push_back(y[c]);
+    }
+    if (has_nan) {
+      ox.push_back(x[i1 - 1]);
+      oy.push_back(std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  ox.push_back(x[n - 1]);
+  oy.push_back(y[n - 1]);
+}
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {
   std::vector<double> t;

@@ -93,10 +93,10 @@ std::string default_model_path() {
   const fs::path bases[] = {fs::path("."), fs::path(WBL_SOURCE_DIR)};
   for (const fs::path& base : bases) {
     const fs::path p = base / rel;
-    if (fs::exists(p)) return p.lexically_normal().string();
+    std::error_code ec;
+    if (fs::exists(p, ec)) return p.lexically_normal().string();
     // Any .wblm in the model folder, if the default name differs.
     const fs::path dir = base / "host/data/model";
-    std::error_code ec;
     if (fs::is_directory(dir, ec)) {
       std::vector<fs::path> found;
       for (const auto& e : fs::directory_iterator(dir, ec)) {

@@ -1,5 +1,11 @@
 #include "wbl/sim/run/report.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -167,6 +173,7 @@ Summary summarize(const RunRecord& run, const Tolerances& tol) {
     s.failures.push_back("no log rows (run not executed or keep_log off)");
     return s;
   }
+  if (!log.error().empty()) s.failures.push_back(log.error() + " (rows lost: the checks are incomplete)");
   const PlantTruth plant = run.plant_known ? run.plant : plant_from_log(run);
   const double dt = n > 1 ? log[1][k_t] - log[0][k_t] : 1e-3;
 
@@ -520,8 +527,9 @@ struct PlotData {
 Series line(const std::vector<double>& x, const std::vector<double>& y, const std::string& label, const char* color,
             bool dashed, double width = 1.6) {
   Series se;
-  se.x = x;
-  se.y = y;
+  // Thinned here as the renderer would (the same buckets, so the SVG is unchanged): the figure then holds
+  // 2000 points per series, not one per tick (a 600 s run has 600 000).
+  plot::decimate(x, y, plot::Figure{}.max_points_per_series, se.x, se.y);
   se.label = label;
   se.color = color;
   se.dashed = dashed;
@@ -725,6 +733,25 @@ Axes topdown(const PlotData& d) {
 }
 
 }  // namespace
+
+bool prepare_output_dir(const std::string& dir, std::string* error) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    if (error) *error = dir + ": cannot create the output folder (" + ec.message() + ")";
+    return false;
+  }
+  std::string probe = (fs::path(dir) / ".wbl-write-probe-XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) {
+    if (error) *error = dir + ": cannot write in the output folder (" + std::strerror(errno) + ")";
+    return false;
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return true;
+}
 
 bool write_report(const RunRecord& runner, const Summary& s, const std::string& dir, std::vector<std::string>* files,
                   std::string* error) {

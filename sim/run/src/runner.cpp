@@ -1,5 +1,6 @@
 #include "wbl/sim/run/runner.hpp"
 
+#include "wbl/sim/run/init_text.hpp"
 #include "wbl/sim/run/row_writer.hpp"
 
 #include <algorithm>
@@ -71,8 +72,7 @@ bool Runner::setup(const Scenario& scenario, const ModelData& model, const RunOp
   if (!skill_) skill_ = std::make_unique<skill::Skill>();
   skill::InitError ie;
   if (const Status st = skill_->init(skill_config_, model.image, *tkmp_, *mkmp_, &ie); !ok(st)) {
-    std::string msg = std::string(to_string(ie.stage)) + " (" + model.path + "): " + to_string(st);
-    if (ie.stage == skill::InitStage::kConfig) msg += std::string(", field ") + ie.config.field;
+    std::string msg = describe(ie, model.path, &scenario);
     return fail(msg);
   }
   skill::SkillInput in{};
@@ -137,7 +137,7 @@ void Runner::write_row() noexcept {
   sim_.step();
   r[k_touching] = sim_.contacts().touching_ticks > touching_before ? 1.0 : 0.0;
   hash_.add(r);
-  if (options_.keep_log) log_.push(r);
+  if (options_.keep_log) (void)log_.push(r);  // a spill failure is in log_.error() (the summary fails)
   ++tick_;
 }
 

@@ -142,6 +142,9 @@ enum class SkillProblem : std::uint8_t {
   kOutOfRange,          ///< a value outside its field's [min, max] (kInvalidConfig)
   kNotAFlag,            ///< a flag that is neither 0 nor 1 (kInvalidConfig)
   kBadObstacle,         ///< an obstacle count or box that fails world::validate (kInvalidConfig)
+  /// a kernel-length override the model's reference points cannot carry (model/plausibility.hpp: at least
+  /// kMinLengthToSpacing x their spacing, at most kMaxLengthToExtent x their extent) (kInvalidConfig)
+  kKernelLengthForModel,
 };
 
 [[nodiscard]] constexpr const char* to_string(SkillProblem p) noexcept {
@@ -158,6 +161,7 @@ enum class SkillProblem : std::uint8_t {
     case SkillProblem::kOutOfRange: return "value out of range";
     case SkillProblem::kNotAFlag: return "flag not 0 or 1";
     case SkillProblem::kBadObstacle: return "invalid obstacle";
+    case SkillProblem::kKernelLengthForModel: return "kernel length does not fit the model's reference points";
   }
   return "unknown";
 }

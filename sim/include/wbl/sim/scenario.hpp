@@ -73,6 +73,8 @@ struct Scenario {
   Vec3 place = Vec3::Zero();
   double place_via = 0.0;        ///< [s] 0 = the skill chooses
   int place_line = 0;
+  int object_start_line = 0;          ///< source lines of object_start and base_start (0 = the default)
+  int base_start_line = 0;
   std::vector<ScenarioMove> moves;  ///< strictly increasing t (checked)
   // Skill overrides, in file order.
   std::vector<SkillOverride> overrides;

@@ -89,6 +89,12 @@ struct Figure {
 [[nodiscard]] bool write_svg(const Figure& fig, const std::string& path, std::string* error = nullptr);
 
 /// "Nice" tick positions (1-2-5 steps) covering [lo, hi] with about `target` ticks.
+/// The series as render_svg draws it: at most `max_points` points (first/last and each bucket's min and max in
+/// time order, so a line keeps its envelope); shorter series unchanged. Decimating a decimated series again with
+/// the same bound changes nothing, so a caller may thin a long series before building the figure.
+void decimate(const std::vector<double>& x, const std::vector<double>& y, int max_points, std::vector<double>& out_x,
+              std::vector<double>& out_y);
+
 [[nodiscard]] std::vector<double> nice_ticks(double lo, double hi, int target = 6);
 /// XML-escapes text for element content and attributes.
 [[nodiscard]] std::string xml_escape(const std::string& s);

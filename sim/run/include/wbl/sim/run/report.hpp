@@ -106,6 +106,11 @@ struct Summary {
 /// Valid JSON (RFC 8259): non-finite numbers are written as null.
 [[nodiscard]] std::string summary_json(const Summary& s);
 
+/// Before a run: creates `dir` and proves a file can be written there (a probe created and removed), so an
+/// unusable --out is found before the simulation, not after it. false + *error ("<dir>: cannot create the output
+/// folder (<reason>)" or "<dir>: cannot write in the output folder (<reason>)").
+[[nodiscard]] bool prepare_output_dir(const std::string& dir, std::string* error);
+
 /// Writes log.csv, summary.md, summary.json and the plots into `dir` (created). Returns the files written.
 [[nodiscard]] bool write_report(const RunRecord& run, const Summary& s, const std::string& dir,
                                 std::vector<std::string>* files, std::string* error);

@@ -62,21 +62,69 @@ using TickRow = std::array<double, kColumnCount>;
 [[nodiscard]] const char* column_name(int c) noexcept;
 [[nodiscard]] const char* column_description(int c) noexcept;
 
+/// The rows of a run in bounded memory. The first `memory_rows()` rows stay in memory; later rows are written, a
+/// block of kBlockRows at a time, to an unlinked temporary file (in $TMPDIR, else /tmp) and read back through a
+/// two-block cache. So a 600 s run (600 000 rows of 86 doubles, 413 MB) holds about 55 MB, and runs up to
+/// kDefaultMemoryRows ticks (65 s at 1 kHz) never touch the file. Rows are returned by value.
+///
+/// The robot runner keeps its log in memory only (`reserve_in_memory`): its control thread must not do file I/O,
+/// and a push beyond the reserved rows is refused (`push` returns false) instead of growing.
+///
+/// A failed spill write (disk full) is kept in error(): the rows after it are counted in size() but lost, so the
+/// run's summary fails with the message instead of checking part of the log. Not thread-safe (reading fills the
+/// cache).
 class TickLog {
  public:
-  void reserve(std::size_t rows) { rows_.reserve(rows); }
-  void clear() { rows_.clear(); }
-  void push(const TickRow& r) { rows_.push_back(r); }
-  [[nodiscard]] std::size_t size() const noexcept { return rows_.size(); }
-  [[nodiscard]] const TickRow& operator[](std::size_t i) const noexcept { return rows_[i]; }
-  [[nodiscard]] const std::vector<TickRow>& rows() const noexcept { return rows_; }
+  static constexpr std::size_t kBlockRows = 4096;             ///< rows per spill block (2.8 MB)
+  static constexpr std::size_t kDefaultMemoryRows = 16 * kBlockRows;  ///< 65 536 rows (45 MB) before spilling
+
+  TickLog();
+  ~TickLog();
+  TickLog(const TickLog&) = delete;
+  TickLog& operator=(const TickLog&) = delete;
+
+  /// Empties the log (closes the spill file) and allocates what pushing `expected_rows` will need: the in-memory
+  /// rows (at most `memory_rows`; the tests give a small number) and, when the run is longer, the block buffer.
+  /// After this, push() allocates nothing.
+  void reserve(std::size_t expected_rows, std::size_t memory_rows = kDefaultMemoryRows);
+  /// Memory only: room for `rows` rows, nothing spilled; push() refuses the row after them.
+  void reserve_in_memory(std::size_t rows);
+  void clear();
+  /// Appends a row. false: refused (memory-only log full) or lost (spill failure, see error()).
+  bool push(const TickRow& r) noexcept;
+  [[nodiscard]] std::size_t size() const noexcept { return size_; }
+  /// Row i < size() (by value; sequential reads cost one file read per kBlockRows rows).
+  [[nodiscard]] TickRow operator[](std::size_t i) const noexcept;
+  [[nodiscard]] std::size_t memory_rows() const noexcept { return memory_rows_; }
+  /// Rows held in memory now (for the memory tests): in-memory rows plus the block buffer and the read cache.
+  [[nodiscard]] std::size_t resident_rows() const noexcept;
+  /// Empty, or what went wrong with the spill file ("tick log spill file: <reason>").
+  [[nodiscard]] const std::string& error() const noexcept { return error_; }
   /// One column as a vector (plots).
   [[nodiscard]] std::vector<double> column(int c) const;
   /// Writes the CSV (header line with column names, %.9g values). false + *error on I/O failure.
   [[nodiscard]] bool write_csv(const std::string& path, std::string* error) const;
 
  private:
-  std::vector<TickRow> rows_;
+  struct CachedBlock {
+    std::size_t block = static_cast<std::size_t>(-1);  ///< spilled block index held, or none
+    std::uint64_t used = 0;                            ///< last use (LRU)
+    std::vector<TickRow> rows;
+  };
+  bool flush_block() noexcept;
+  [[nodiscard]] const CachedBlock& cached(std::size_t block) const noexcept;
+  void fail(const char* what, int err) noexcept;
+
+  std::size_t memory_rows_ = kDefaultMemoryRows;
+  bool spill_allowed_ = true;
+  std::size_t size_ = 0;
+  std::vector<TickRow> head_;     ///< rows [0, memory_rows_)
+  std::vector<TickRow> pending_;  ///< spilled rows not yet written (< kBlockRows)
+  std::size_t spilled_blocks_ = 0;
+  int fd_ = -1;                   ///< the unlinked spill file
+  std::string error_;
+  mutable CachedBlock cache_[2];
+  mutable std::uint64_t clock_ = 0;
 };
 
 /// Incremental FNV-1a-style 64-bit hash over the IEEE-754 bits of every double of every row (one xor-multiply per
