@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <utility>
 
 #include "alloc_guard.hpp"
 #include "closed_loop.hpp"
@@ -453,6 +454,85 @@ TEST(Controller, NanReferenceGivesSafeCommandAndFault) {
   }
 }
 
+// A room around the start (EE at about (0.69, 0, 1.0) m, base at the origin), frame W.
+ControllerConfig room_config() {
+  ControllerConfig c;
+  c.workspace.x_min = -1.0;
+  c.workspace.x_max = 2.0;
+  c.workspace.y_min = -1.0;
+  c.workspace.y_max = 1.0;
+  c.workspace.ee_z_min = 0.0;
+  c.workspace.ee_z_max = 1.5;
+  return c;
+}
+
+TEST(Controller, AReferenceOutsideTheWorkspaceGivesASafeStopWithTheWorkspaceFault) {
+  Loop loop(room_config());
+  const Vec3 p0 = wbl::test::ee_pose(loop.plant.q).position;
+  ASSERT_TRUE(wbl::control::contains_ee(loop.ctrl.config().workspace, p0));
+  const ReferenceSample ref = static_reference(p0 + Vec3(0.05, 0, 0), BaseVec(0.1, 0, 0));
+  for (int k = 0; k < 50; ++k) ASSERT_EQ(loop.tick(ref), Status::kOk);
+  ASSERT_GT(loop.ctrl.dq_star().norm(), 0.01);  // moving toward the reference
+  struct Case {
+    const char* what;
+    ReferenceSample ref;
+  };
+  ReferenceSample ee_x = ref, ee_z = ref, base_y = ref;
+  ee_x.ee_position.x() = 2.0 + 1e-9;  // just beyond x_max
+  ee_z.ee_position.z() = 1.6;         // above ee_z_max
+  base_y.base_pose[1] = -1.2;         // base beyond y_min, EE inside
+  for (const Case& c : {Case{"EE x", ee_x}, Case{"EE z", ee_z}, Case{"base y", base_y}}) {
+    EXPECT_EQ(loop.ctrl.step(loop.plant.input(c.ref), loop.out), Status::kInvalidArgument) << c.what;
+    EXPECT_TRUE(loop.out.faults.reference_outside_workspace) << c.what;
+    EXPECT_TRUE(loop.out.faults.safe_stop()) << c.what;
+    EXPECT_TRUE(loop.out.faults.any()) << c.what;
+    EXPECT_FALSE(loop.out.faults.reference_non_finite) << c.what;
+    EXPECT_EQ(loop.out.status, Status::kInvalidArgument) << c.what;
+    expect_safe_command(loop.out, loop.plant.q.tail<7>(), loop.ctrl.config());  // base stop, arm hold, gravity
+  }
+  // On the faces: inside (inclusive), tracking.
+  ReferenceSample face = ref;
+  face.base_pose[1] = -1.0;
+  EXPECT_EQ(loop.ctrl.step(loop.plant.input(face), loop.out), Status::kOk);
+  EXPECT_FALSE(loop.out.faults.reference_outside_workspace);
+  EXPECT_EQ(loop.out.mode, Mode::kTracking);
+  // A NaN reference is reference_non_finite alone, not also "outside".
+  ReferenceSample nan_ref = ref;
+  nan_ref.ee_position.x() = NAN;
+  EXPECT_EQ(loop.ctrl.step(loop.plant.input(nan_ref), loop.out), Status::kInvalidArgument);
+  EXPECT_TRUE(loop.out.faults.reference_non_finite);
+  EXPECT_FALSE(loop.out.faults.reference_outside_workspace);
+}
+
+TEST(Controller, TrackingResumesFromTheMeasuredStateWhenTheReferenceComesBackInsideTheWorkspace) {
+  Loop loop(room_config());
+  const Vec3 target = wbl::test::ee_pose(loop.plant.q).position + Vec3(0.1, 0, 0);
+  const ReferenceSample ref = static_reference(target, BaseVec(0.2, 0, 0));
+  for (int k = 0; k < 200; ++k) ASSERT_EQ(loop.tick(ref), Status::kOk);
+  ASSERT_GT(loop.ctrl.dq_star().norm(), 0.05);  // moving
+  ReferenceSample away = ref;
+  away.ee_position.x() = 5.0;  // a reference leading out of the room
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_EQ(loop.tick(away), Status::kInvalidArgument);
+    EXPECT_TRUE(loop.out.faults.reference_outside_workspace);
+    EXPECT_TRUE(loop.out.dq.isZero(0.0)) << "the safe stop commands rest";
+  }
+  EXPECT_TRUE(loop.ctrl.dq_star().isZero(0.0));
+  // Back inside: q* restarts from the measured state at rest (as after every safe stop).
+  ASSERT_EQ(loop.tick(ref), Status::kOk);
+  EXPECT_FALSE(loop.out.faults.reference_outside_workspace);
+  EXPECT_TRUE(loop.out.faults.resynchronized);
+  EXPECT_EQ(loop.out.mode, Mode::kTracking);
+  EXPECT_EQ(loop.out.base.stop, 0);
+  EXPECT_EQ(loop.out.arm.hold, 0);
+  const auto& l = loop.ctrl.config().limits;
+  for (int i = 0; i < wbl::kDof; ++i) EXPECT_LE(std::fabs(loop.out.dq[i]), l.ddq_max[i] * kDt + 1e-12);
+  // And it tracks the reference again.
+  for (int k = 0; k < 4000; ++k) ASSERT_EQ(loop.tick(ref), Status::kOk);
+  EXPECT_LT((wbl::test::ee_pose(loop.plant.q).position - target).norm(), 1e-3);
+  EXPECT_FALSE(loop.out.faults.safe_stop());
+}
+
 TEST(Controller, InvalidStateGivesSafeCommandAndFault) {
   Loop loop;
   const ReferenceSample ref = static_reference(wbl::test::ee_pose(loop.plant.q).position, BaseVec::Zero());
@@ -559,6 +639,26 @@ TEST(ControllerConfig, RefusesInconsistentLimitsBadGainsAndNan) {
   EXPECT_EQ(ctrl.config().clik_kp[3], 4.0);
 }
 
+TEST(ControllerConfig, RefusesANonFiniteOrEmptyWorkspaceAndKeepsThePreviousOne) {
+  Controller ctrl;
+  ASSERT_EQ(ctrl.configure(room_config()), Status::kOk);
+  auto expect_refused = [&](const char* what, auto&& mutate) {
+    ControllerConfig c;
+    mutate(c.workspace);
+    EXPECT_EQ(ctrl.configure(c), Status::kInvalidConfig) << what;
+  };
+  using wbl::control::Workspace;
+  expect_refused("x_min NaN", [](Workspace& w) { w.x_min = NAN; });
+  expect_refused("y_max +Inf", [](Workspace& w) { w.y_max = INFINITY; });
+  expect_refused("ee_z_min -Inf", [](Workspace& w) { w.ee_z_min = -INFINITY; });
+  expect_refused("x inverted", [](Workspace& w) { std::swap(w.x_min, w.x_max); });
+  expect_refused("y inverted", [](Workspace& w) { w.y_min = 1.0, w.y_max = -1.0; });
+  expect_refused("z inverted", [](Workspace& w) { w.ee_z_min = 2.0, w.ee_z_max = 1.0; });
+  expect_refused("zero-width x", [](Workspace& w) { w.x_min = w.x_max = 0.5; });
+  EXPECT_EQ(ctrl.config().workspace.x_max, 2.0) << "the previous configuration is kept";
+  EXPECT_EQ(ctrl.config().workspace.ee_z_max, 1.5);
+}
+
 TEST(ControllerConfig, DefaultsAreThePapersValues) {
   const ControllerConfig c;
   EXPECT_TRUE(c.clik_kp.isApprox(wbl::TaskVec::Constant(4.0)));
@@ -576,6 +676,14 @@ TEST(ControllerConfig, DefaultsAreThePapersValues) {
   EXPECT_NEAR(c.ee_rotation(2, 2), -1.0, 1e-12);
   EXPECT_NEAR(c.limits.dq_max[2], 3.0, 0.0);
   EXPECT_NEAR(std::hypot(c.limits.dq_max[0], c.limits.dq_max[1]), 1.5, 1e-12);  // norm-consistent base box
+  // Workspace: the model plausibility bounds (wbl/model/plausibility.hpp), not a room.
+  namespace plausible = wbl::model::plausible;
+  EXPECT_EQ(c.workspace.x_min, -plausible::kWorkspaceHalfExtent);
+  EXPECT_EQ(c.workspace.x_max, plausible::kWorkspaceHalfExtent);
+  EXPECT_EQ(c.workspace.y_min, -plausible::kWorkspaceHalfExtent);
+  EXPECT_EQ(c.workspace.y_max, plausible::kWorkspaceHalfExtent);
+  EXPECT_EQ(c.workspace.ee_z_min, plausible::kEeMinZ);
+  EXPECT_EQ(c.workspace.ee_z_max, plausible::kEeMaxZ);
 }
 
 // ---- allocation -------------------------------------------------------------------------------------------------
@@ -589,13 +697,15 @@ TEST(Controller, ZeroAllocationsPerStepIncludingFaultAndSaturationPaths) {
   wbl::test::AllocGuard guard;
   for (int k = 0; k < 6000; ++k) {
     // 0-2 s nearby target, 2-4 s far target (saturation), every 97th tick a NaN state, every 89th a NaN reference,
-    // every 83rd an invalid state; plus an unconfigured controller every tick.
+    // every 83rd an invalid state, every 79th a reference outside the workspace; plus an unconfigured controller
+    // every tick.
     ReferenceSample ref = static_reference(k < 2000 ? p0 + Vec3(0.03, 0.0, 0.0) : p0 + Vec3(2.0, -1.5, 0.3),
                                            BaseVec(0.1, 0.0, k < 4000 ? 0.0 : 1.0));
     auto in = loop.plant.input(ref);
     if (k % 97 == 0) in.arm.q[1] = NAN;
     if (k % 89 == 0) in.reference.ee_position.x() = NAN;
     if (k % 83 == 0) in.base.valid = 0;
+    if (k % 79 == 0) in.reference.base_pose[0] = 2.0 * wbl::model::plausible::kWorkspaceHalfExtent;
     (void)loop.ctrl.step(in, loop.out);
     safe_ticks += loop.out.mode == Mode::kSafeStop ? 1 : 0;
     saturated_ticks += loop.out.hqp_flags.level_unreachable ? 1 : 0;

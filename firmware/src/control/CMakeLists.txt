@@ -1,1 +1,1 @@
-wbl_firmware_component(control DEPS core kinematics dynamics hqp world)
+wbl_firmware_component(control DEPS core kinematics dynamics hqp model world)

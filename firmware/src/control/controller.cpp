@@ -39,6 +39,11 @@ bool reference_finite(const ReferenceSample& r) noexcept {
   return std::isfinite(r.t) && r.ee_position.allFinite() && r.ee_velocity.allFinite() && r.base_pose.allFinite();
 }
 
+/// The sample's desired EE position (x, y, z) and desired base position (x, y) inside the box (workspace.hpp).
+bool reference_in_workspace(const ReferenceSample& r, const Workspace& w) noexcept {
+  return contains_ee(w, r.ee_position) && contains_xy(w, r.base_pose.coeff(0), r.base_pose.coeff(1));
+}
+
 ArmVec arm_vec(const hal::ArmArray& a) noexcept { return Eigen::Map<const ArmVec>(a.data()); }
 
 void write_arm_array(const ArmVec& v, hal::ArmArray& a) noexcept {
@@ -122,6 +127,7 @@ Status Controller::configure(const ControllerConfig& c) noexcept {
     return Status::kInvalidConfig;
   }
   if (!(finite_positive(c.level2_gain) && c.level2_gain * c.dt <= 1.0)) return Status::kInvalidConfig;
+  if (!ok(validate(c.workspace))) return Status::kInvalidConfig;
   if (!ok(world::validate(c.obstacles))) return Status::kInvalidConfig;
   CollisionRowsConfig collision = c.collision;
   collision.mount = c.mount;
@@ -237,6 +243,9 @@ Status Controller::step_impl(const ControllerInput& in, ControllerOutput& out) n
   f.state_invalid = in.base.valid == 0 || in.arm.valid == 0;
   f.state_non_finite = !arm_finite || !base_finite;
   f.reference_non_finite = !reference_finite(in.reference);
+  // A finite sample outside the box (a NaN one is reference_non_finite alone). config_ holds the default box
+  // before configure().
+  f.reference_outside_workspace = !f.reference_non_finite && !reference_in_workspace(in.reference, config_.workspace);
   const bool arm_q_usable = in.arm.valid != 0 && arm_finite;
   if (arm_q_usable) {
     last_good_arm_q_ = arm_vec(in.arm.q);

@@ -71,10 +71,13 @@ const Field kHqp[] = {
 };
 
 // Bit order of the log's ctrl_faults column (ControllerFaults, the simulator runner's packing) and shaper_faults.
+// New flags are appended (row_writer.cpp's fault_bits has the same order).
 const char* const kControllerFaultNames[] = {"not_ready",     "state_invalid",      "state_non_finite",
                                              "reference_non_finite", "hqp_failed", "limits_conflict",
                                              "hqp_iteration_limit",  "resynchronized", "torque_saturated",
-                                             "eigen_assert"};
+                                             "eigen_assert", "obstacle_braking_short",
+                                             "reference_outside_workspace"};
+constexpr int kControllerFaultCount = static_cast<int>(sizeof kControllerFaultNames / sizeof kControllerFaultNames[0]);
 const char* const kShaperFaultNames[] = {"watchdog", "speed_limited", "accel_limited"};
 const char* const kHqpOutcomeNames[] = {"optimal", "iteration_limit", "invalid_input"};
 
@@ -264,7 +267,7 @@ bool write_log_mcap(const RunRecord& runner, const std::string& path, std::strin
                   ",\"mode\":" + schema_property(Kind::kInteger, "0 tracking, 1 safe stop") +
                   ",\"mode_name\":{\"type\":\"string\",\"enum\":[\"tracking\",\"safe_stop\"]}" +
                   ",\"controller_faults\":" + schema_property(Kind::kInteger, "ControllerFaults as bits") +
-                  ",\"controller\":" + flags_schema(kControllerFaultNames, 10) +
+                  ",\"controller\":" + flags_schema(kControllerFaultNames, kControllerFaultCount) +
                   ",\"shaper_faults\":" + schema_property(Kind::kInteger, "base command shaper flags as bits") +
                   ",\"shaper\":" + flags_schema(kShaperFaultNames, 3) + "}}";
   const auto ch_faults = channel("/wbl/faults", "wbl.Faults", fault_schema);
@@ -385,7 +388,7 @@ bool write_log_mcap(const RunRecord& runner, const std::string& path, std::strin
       m += ",\"controller_faults\":";
       number(m, last_faults);
       m += ",\"controller\":{";
-      for (int b = 0; b < 10; ++b) {
+      for (int b = 0; b < kControllerFaultCount; ++b) {
         if (b) m += ',';
         key(m, kControllerFaultNames[b]);
         m += (cf >> b) & 1u ? "true" : "false";

@@ -5,12 +5,17 @@
 namespace wbl::sim::run {
 namespace {
 
+/// ControllerFaults as the log's ctrl_faults bits, bit i = v[i]; the names in this order are log_mcap.cpp's
+/// kControllerFaultNames. New flags are appended, so a bit keeps its meaning across releases.
 std::uint32_t fault_bits(const control::ControllerFaults& f) {
   std::uint32_t b = 0;
   const bool v[] = {f.not_ready,       f.state_invalid,       f.state_non_finite, f.reference_non_finite,
                     f.hqp_failed,      f.limits_conflict,     f.hqp_iteration_limit, f.resynchronized,
-                    f.torque_saturated, f.eigen_assert};
-  for (int i = 0; i < 10; ++i) b |= v[i] ? (1u << i) : 0u;
+                    f.torque_saturated, f.eigen_assert,       f.obstacle_braking_short,
+                    f.reference_outside_workspace};
+  constexpr int kBits = static_cast<int>(sizeof v / sizeof v[0]);
+  static_assert(kBits <= 32, "ctrl_faults is a 32-bit field");
+  for (int i = 0; i < kBits; ++i) b |= v[i] ? (1u << i) : 0u;
   return b;
 }
 

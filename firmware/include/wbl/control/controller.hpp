@@ -4,8 +4,9 @@
 /// joint velocities dq*, the arm's joint-impedance command (eq. 8) and the base twist out.
 ///
 /// Per tick:
-///  1. validate the input (valid flags, NaN/Inf) -> on failure: safe command (base stop, arm hold with gravity
-///     compensation only) and a fault flag;
+///  1. validate the input (valid flags, NaN/Inf; the reference's EE and base positions inside config.workspace,
+///     wbl/control/workspace.hpp) -> on failure: safe command (base stop, arm hold with gravity compensation only)
+///     and a fault flag;
 ///  2. FK + 6x10 Jacobian at the measured q (wbl/kinematics);
 ///  3. level 1 (eq. 5): J dq = Kv (xd_d - xd_a) + Kp (x_d - x_a), 6-D: EE position toward x_d, EE orientation
 ///     toward the fixed config.ee_rotation (angular velocity target 0);
@@ -42,6 +43,7 @@
 #include <cstdint>
 
 #include "wbl/control/collision_rows.hpp"
+#include "wbl/control/workspace.hpp"
 #include "wbl/dynamics/panda_gravity.hpp"
 #include "wbl/hal/messages.hpp"
 #include "wbl/hqp/hqp.hpp"
@@ -132,6 +134,12 @@ struct ControllerConfig {
 
   hqp::Settings hqp{};
 
+  /// [m] W: where the reference may lead. The desired EE position (x, y, z) and the desired base position (x, y) of
+  /// every reference sample must lie in this box (inclusive); a sample outside it is a safe stop
+  /// (ControllerFaults::reference_outside_workspace). Default: the model plausibility workspace
+  /// (wbl/model/plausibility.hpp); the skill gives its room (skill::skill_workspace). Finite, min < max.
+  Workspace workspace{};
+
   /// Obstacles the base footprint keeps clear of (frame W; none by default). Each footprint corner near an
   /// obstacle gets a velocity damper (collision.base: influence, security distance, gain) that bounds the base
   /// joints in the HQP box (base_obstacle_box.hpp), so the EE task is solved with the base kept clear.
@@ -173,10 +181,14 @@ struct ControllerFaults {
   /// the limit instead and may come closer than the security distance (running)
   bool obstacle_braking_short = false;
   bool eigen_assert = false;          ///< an Eigen assertion fired during the step (running; investigate)
+  /// the reference sample's EE position or base position lies outside ControllerConfig::workspace -> safe stop;
+  /// tracking resumes (q* resynchronised, dq* = 0) at the first sample back inside
+  bool reference_outside_workspace = false;
 
   /// Any flag that forced the safe command.
   [[nodiscard]] bool safe_stop() const noexcept {
-    return not_ready || state_invalid || state_non_finite || reference_non_finite || hqp_failed;
+    return not_ready || state_invalid || state_non_finite || reference_non_finite || reference_outside_workspace ||
+           hqp_failed;
   }
   [[nodiscard]] bool any() const noexcept {
     return safe_stop() || limits_conflict || hqp_iteration_limit || resynchronized || torque_saturated ||
@@ -211,8 +223,8 @@ class Controller {
   Controller() noexcept = default;
 
   /// Validates and stores `config` (min <= max everywhere, positive gains/thresholds/dt, finite values, orthonormal
-  /// ee_rotation, posture inside the limits, valid mount, gravity model and HQP settings). On failure returns
-  /// kInvalidConfig and keeps the previous configuration. A new configuration requires reset() again.
+  /// ee_rotation, posture inside the limits, valid mount, gravity model, workspace and HQP settings). On failure
+  /// returns kInvalidConfig and keeps the previous configuration. A new configuration requires reset() again.
   [[nodiscard]] Status configure(const ControllerConfig& config) noexcept;
 
   /// Initialises q* := measured q and dq* := 0. kNotInitialized before configure(); kInvalidArgument if the state is
@@ -221,7 +233,8 @@ class Controller {
 
   /// One control tick. Always writes a sendable command into `out`.
   /// Returns kOk (mode kTracking; running flags may be set), kNotInitialized (not configured/reset: safe stop),
-  /// kInvalidArgument (bad state/reference: safe stop) or the solver's error (safe stop, faults.hqp_failed).
+  /// kInvalidArgument (bad state/reference, or a reference outside config().workspace: safe stop) or the solver's
+  /// error (safe stop, faults.hqp_failed).
   [[nodiscard]] Status step(const ControllerInput& in, ControllerOutput& out) noexcept;
 
   [[nodiscard]] const ControllerConfig& config() const noexcept { return config_; }
