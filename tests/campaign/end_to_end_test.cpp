@@ -152,7 +152,9 @@ TEST(CampaignEndToEnd, UnreachableTargetsAreCountedAsRefusedUpFront) {
   EXPECT_FALSE(high.pass);
   EXPECT_EQ(high.refusals, 1);
   ASSERT_EQ(high.refusal_reasons.size(), 1u);
-  EXPECT_NE(high.refusal_reasons[0].find("move 1: unreachable (target too high"), std::string::npos)
+  // 3 m is above the lab's 2.5 m walls, the top of the skill's workspace (skill_workspace, skill_config.hpp): the
+  // goal policy refuses it before the reach check.
+  EXPECT_NE(high.refusal_reasons[0].find("move 1: target outside the workspace"), std::string::npos)
       << high.refusal_reasons[0];
   EXPECT_TRUE(high.refused_up_front);
 }

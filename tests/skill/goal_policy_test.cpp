@@ -132,6 +132,7 @@ TEST_F(Policy, EveryRefusalIsNamedAndChangesNothing) {
   bad_role.role = 7;
   const Case cases[] = {
       {nan_obs, &grasping, 1.0, Status::kInvalidArgument, GoalRefusal::kNonFinite},
+      {obs(Vec3(6.0, 0.5, 1.0)), &grasping, 1.0, Status::kOutOfDomain, GoalRefusal::kOutsideWorkspace},
       {bad_role, &grasping, 1.0, Status::kInvalidArgument, GoalRefusal::kBadRole},
       {obs(Vec3(2.2, 0.6, 0.9), hal::TargetIntent::kPick), &reaching, 1.0, Status::kInvalidArgument,
        GoalRefusal::kPickNotInSkill},
@@ -169,21 +170,113 @@ TEST_F(Policy, ALateAutomaticReachComesForwardToTheSpanEndMarginOrIsRefused) {
   EXPECT_EQ(r, GoalRefusal::kViaOutsideSpan);
 }
 
-TEST_F(Policy, ATargetBeyondAWallOfTheRoomIsRefusedAsUnreachableWithTheReason) {
-  // The paper's lab: the east wall's inner face is at x = 5.5 m. A target 0.3 m behind it could be "reached" from a
-  // clear pose on the far side; from inside the room it cannot.
+TEST_F(Policy, ATargetBeyondAWallInsideTheRoomIsRefusedAsUnreachableWithTheReason) {
+  // The paper's lab with a partition wall x in [2.5, 2.7] m, y in [-2.5, 0] m (inside the room, so inside the
+  // skill's workspace). A target 0.9 m behind it could be "reached" from a clear pose on the far side; from the
+  // robot's side (base at the origin) it cannot. (A target behind an outer wall lies outside the workspace:
+  // ATargetOutsideTheWorkspaceIsRefusedBeforeAnythingIsPlanned.)
   SkillConfig cfg;
+  cfg.obstacles.boxes[static_cast<std::size_t>(cfg.obstacles.count++)] =
+      world::Obstacle{2.5, 2.7, -2.5, 0.0, 2.5, world::ObstacleKind::kWall};
   PlannedGoal g;
   GoalRefusal r = GoalRefusal::kNone;
-  EXPECT_EQ(plan_goal(obs(Vec3(6.0, 0.5, 1.0), hal::TargetIntent::kReach), ctx(1.0, 1.0), cfg, task(),
+  EXPECT_EQ(plan_goal(obs(Vec3(3.6, -1.5, 1.0), hal::TargetIntent::kReach), ctx(1.0, 1.0), cfg, task(),
                       task().pick_position, mkmp(), placement(), g, &r),
             Status::kOutOfDomain);
-  EXPECT_EQ(r, GoalRefusal::kUnreachable);
+  EXPECT_EQ(r, GoalRefusal::kUnreachable) << to_string(r);
   EXPECT_EQ(g.placement, world::PlacementReason::kBeyondAWall) << world::to_string(g.placement);
   // A reachable target in the room is not affected.
   EXPECT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 0.9), hal::TargetIntent::kReach), ctx(1.0, 1.0), cfg, task(),
                       task().pick_position, mkmp(), placement(), g, &r),
             Status::kOk);
+}
+
+TEST_F(Policy, ATargetOutsideTheWorkspaceIsRefusedBeforeAnythingIsPlanned) {
+  // The paper's lab: walls' outer faces at x -1.7 / 5.7 m, y -2.7 / 3.7 m, 2.5 m high (world::paper_lab()).
+  SkillConfig cfg;
+  const control::Workspace w = skill_workspace(cfg.obstacles);
+  const Vec3 outside[] = {
+      Vec3(6.0, 0.5, 1.0),    // EE x behind the east wall
+      Vec3(2.2, -2.9, 1.0),   // EE y behind the south wall
+      Vec3(2.2, 0.6, 2.6),    // EE z above the walls' top
+      Vec3(2.2, 0.6, -0.01),  // EE z below the floor
+  };
+  for (const Vec3& p : outside) {
+    ASSERT_FALSE(control::contains_ee(w, p)) << p.transpose();
+    for (hal::TargetRole role : {hal::TargetRole::kObject, hal::TargetRole::kPlace}) {
+      PlannedGoal g;
+      g.goal.t_via = -42.0;
+      GoalRefusal r = GoalRefusal::kNone;
+      EXPECT_EQ(plan_goal(obs(p, hal::TargetIntent::kDefault, 9.0, role), ctx(1.0, 1.0), cfg, task(),
+                          task().pick_position, mkmp(), placement(), g, &r),
+                Status::kOutOfDomain)
+          << p.transpose();
+      EXPECT_EQ(r, GoalRefusal::kOutsideWorkspace) << to_string(r) << " at " << p.transpose();
+      EXPECT_STREQ(to_string(r), "target outside the workspace");
+      EXPECT_EQ(g.placement, world::PlacementReason::kNone) << "refused before the placement ran";
+      EXPECT_EQ(g.goal.t_via, -42.0) << "the output is untouched";
+    }
+  }
+  // Inside: planned as before (the box's faces are inclusive).
+  PlannedGoal g;
+  GoalRefusal r = GoalRefusal::kNone;
+  EXPECT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 0.9), hal::TargetIntent::kReach), ctx(1.0, 1.0), cfg, task(),
+                      task().pick_position, mkmp(), placement(), g, &r),
+            Status::kOk)
+      << to_string(r);
+  EXPECT_EQ(r, GoalRefusal::kNone);
+  // No walls: the model plausibility default (|x|, |y| <= 100 m, z in [-0.5, 3] m) bounds the target.
+  SkillConfig open;
+  open.obstacles = world::ObstacleMap{};
+  EXPECT_EQ(plan_goal(obs(Vec3(150.0, 0.5, 1.0), hal::TargetIntent::kReach), ctx(1.0, 1.0), open, task(),
+                      task().pick_position, mkmp(), placement(), g, &r),
+            Status::kOutOfDomain);
+  EXPECT_EQ(r, GoalRefusal::kOutsideWorkspace) << to_string(r);
+  EXPECT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 3.2), hal::TargetIntent::kReach), ctx(1.0, 1.0), open, task(),
+                      task().pick_position, mkmp(), placement(), g, &r),
+            Status::kOutOfDomain);
+  EXPECT_EQ(r, GoalRefusal::kOutsideWorkspace) << to_string(r);
+}
+
+TEST_F(Policy, TheSkillsWorkspaceIsTheBoundingBoxOfItsWallsWithinThePlausibilityDefault) {
+  // The paper's lab: the room's walls (0.2 m thick, 2.5 m high) around x in [-1.5, 5.5] m, y in [-2.5, 3.5] m.
+  const control::Workspace lab = skill_workspace(world::paper_lab());
+  EXPECT_DOUBLE_EQ(lab.x_min, -1.7);
+  EXPECT_DOUBLE_EQ(lab.x_max, 5.7);
+  EXPECT_DOUBLE_EQ(lab.y_min, -2.7);
+  EXPECT_DOUBLE_EQ(lab.y_max, 3.7);
+  EXPECT_DOUBLE_EQ(lab.ee_z_min, 0.0);
+  EXPECT_DOUBLE_EQ(lab.ee_z_max, 2.5);
+  EXPECT_EQ(control::validate(lab), Status::kOk);
+  // No obstacles, or tables only (a table does not bound the room): the default.
+  const control::Workspace plausible{};
+  EXPECT_DOUBLE_EQ(plausible.x_max, model::plausible::kWorkspaceHalfExtent);
+  EXPECT_DOUBLE_EQ(plausible.ee_z_min, model::plausible::kEeMinZ);
+  EXPECT_DOUBLE_EQ(plausible.ee_z_max, model::plausible::kEeMaxZ);
+  world::ObstacleMap tables{};
+  tables.boxes[0] = world::Obstacle{3.40, 4.20, -0.30, 1.60, 0.723, world::ObstacleKind::kTable};
+  tables.count = 1;
+  for (const world::ObstacleMap& m : {world::ObstacleMap{}, tables}) {
+    const control::Workspace w = skill_workspace(m);
+    EXPECT_EQ(w.x_min, plausible.x_min);
+    EXPECT_EQ(w.x_max, plausible.x_max);
+    EXPECT_EQ(w.y_min, plausible.y_min);
+    EXPECT_EQ(w.y_max, plausible.y_max);
+    EXPECT_EQ(w.ee_z_min, plausible.ee_z_min);
+    EXPECT_EQ(w.ee_z_max, plausible.ee_z_max);
+  }
+  // Walls beyond the default are cut to it; a wall higher than the default EE height too.
+  world::ObstacleMap big{};
+  big.boxes[0] = world::Obstacle{-150.0, -140.0, -5.0, 5.0, 4.0, world::ObstacleKind::kWall};
+  big.boxes[1] = world::Obstacle{10.0, 11.0, -5.0, 5.0, 2.0, world::ObstacleKind::kWall};
+  big.count = 2;
+  const control::Workspace cut = skill_workspace(big);
+  EXPECT_DOUBLE_EQ(cut.x_min, -model::plausible::kWorkspaceHalfExtent);
+  EXPECT_DOUBLE_EQ(cut.x_max, 11.0);
+  EXPECT_DOUBLE_EQ(cut.y_min, -5.0);
+  EXPECT_DOUBLE_EQ(cut.y_max, 5.0);
+  EXPECT_DOUBLE_EQ(cut.ee_z_min, 0.0);
+  EXPECT_DOUBLE_EQ(cut.ee_z_max, model::plausible::kEeMaxZ);
 }
 
 TEST_F(Policy, APlaceRequestIsGoalOneAtTheLearnedPlaceTimeWithAFreeVelocity) {

@@ -64,6 +64,30 @@ TEST_F(Fixture, InitNamesTheStageAndTheFieldThatFailed) {
   EXPECT_EQ(e.stage, InitStage::kTkmp);
 }
 
+TEST_F(Fixture, TheControllersWorkspaceIsTheBoundingBoxOfTheSkillsWalls) {
+  // The paper's lab (walls' outer faces x -1.7 / 5.7 m, y -2.7 / 3.7 m, 2.5 m high): the controller holds the
+  // reference to the room the goal policy plans in.
+  SkillConfig lab = syn::skill_config();
+  lab.obstacles = world::paper_lab();
+  ASSERT_EQ(skill->init(lab, image(), *tkmp, *mkmp), Status::kOk);
+  const control::Workspace& w = skill->controller().config().workspace;
+  const control::Workspace expected = skill_workspace(lab.obstacles);
+  EXPECT_DOUBLE_EQ(w.x_min, -1.7);
+  EXPECT_DOUBLE_EQ(w.x_max, 5.7);
+  EXPECT_DOUBLE_EQ(w.y_min, -2.7);
+  EXPECT_DOUBLE_EQ(w.y_max, 3.7);
+  EXPECT_DOUBLE_EQ(w.ee_z_min, 0.0);
+  EXPECT_DOUBLE_EQ(w.ee_z_max, 2.5);
+  EXPECT_EQ(w.x_min, expected.x_min);
+  EXPECT_EQ(w.ee_z_max, expected.ee_z_max);
+  // The synthetic task has no obstacles: the model plausibility default.
+  ASSERT_EQ(skill->init(syn::skill_config(), image(), *tkmp, *mkmp), Status::kOk);
+  const control::Workspace& open = skill->controller().config().workspace;
+  EXPECT_EQ(open.x_max, model::plausible::kWorkspaceHalfExtent);
+  EXPECT_EQ(open.ee_z_min, model::plausible::kEeMinZ);
+  EXPECT_EQ(open.ee_z_max, model::plausible::kEeMaxZ);
+}
+
 TEST_F(Fixture, AStepBeforeStartIsTheSafeCommand) {
   ASSERT_EQ(skill->init(syn::skill_config(), image(), *tkmp, *mkmp), Status::kOk);
   SkillOutput out;

@@ -18,6 +18,10 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
   if (refusal != nullptr) *refusal = GoalRefusal::kNone;
   const Vec3 target(obs.x, obs.y, obs.z);
   if (!target.allFinite()) return refuse(Status::kInvalidArgument, GoalRefusal::kNonFinite);
+  // Where the robot may go: the same box the controller holds every reference sample to (Skill::init).
+  if (!control::contains_ee(skill_workspace(config.obstacles), target)) {
+    return refuse(Status::kOutOfDomain, GoalRefusal::kOutsideWorkspace);
+  }
   const auto role = static_cast<hal::TargetRole>(obs.role);
   const auto intent = static_cast<hal::TargetIntent>(obs.intent);
   if ((role != hal::TargetRole::kObject && role != hal::TargetRole::kPlace) ||

@@ -1,5 +1,6 @@
 #include "wbl/skill/skill_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace wbl::skill {
@@ -61,6 +62,33 @@ Status validate(const SkillConfig& config, SkillError* err) noexcept {
   visit_skill_fields(config, v);
   if (v.status == Status::kOk && err != nullptr) *err = SkillError{};
   return v.status;
+}
+
+control::Workspace skill_workspace(const world::ObstacleMap& obstacles) noexcept {
+  const control::Workspace plausible{};
+  control::Workspace room{};
+  bool walls = false;
+  const int n = obstacles.count < kObstacleCapacity ? obstacles.count : kObstacleCapacity;
+  for (int i = 0; i < n; ++i) {
+    const world::Obstacle& b = obstacles.boxes[static_cast<std::size_t>(i)];
+    if (b.kind != world::ObstacleKind::kWall) continue;
+    if (!walls) {
+      room.x_min = b.x_min;
+      room.x_max = b.x_max;
+      room.y_min = b.y_min;
+      room.y_max = b.y_max;
+      room.ee_z_min = 0.0;  // [m] the floor: every obstacle box stands on it (obstacle_map.hpp)
+      room.ee_z_max = b.top_z;
+      walls = true;
+      continue;
+    }
+    room.x_min = std::min(room.x_min, b.x_min);
+    room.x_max = std::max(room.x_max, b.x_max);
+    room.y_min = std::min(room.y_min, b.y_min);
+    room.y_max = std::max(room.y_max, b.y_max);
+    room.ee_z_max = std::max(room.ee_z_max, b.top_z);
+  }
+  return walls ? control::intersect(room, plausible) : plausible;
 }
 
 }  // namespace wbl::skill

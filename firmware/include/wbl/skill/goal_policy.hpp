@@ -1,6 +1,9 @@
 #pragma once
 /// @file goal_policy.hpp
 /// Which T-KMP goal a perceived target means (the rules the skill applies before Algorithm 1 steps 2-5):
+///  - where: a target outside the skill's workspace (skill_workspace(SkillConfig::obstacles): the room the walls
+///    enclose, within the model plausibility bounds; skill_config.hpp) is refused at once (kOutOfDomain,
+///    kOutsideWorkspace), the same box the controller holds every reference sample to;
 ///  - goal ids: the object has goal 0, the place point goal 1; a later target of the same role replaces the
 ///    earlier one's via-point (ReactiveReference: one via-point per goal id);
 ///  - "changed" (Algorithm 1 step 1): a target within kUnchangedTolerance of the point the reference already
@@ -70,6 +73,9 @@ enum class GoalRefusal : std::uint8_t {
   kMkmpFailed,       ///< the M-KMP could not give a base pose
   kUnreachable,      ///< no base pose clears the obstacles with the target in reach (PlannedGoal::placement says why)
   kUpdateFailed,     ///< the T-KMP update failed (status in the event); the previous reference stays
+  /// the target lies outside the skill's workspace (skill_workspace(SkillConfig::obstacles), skill_config.hpp);
+  /// checked right after kNonFinite (appended last: the other values keep their numbers)
+  kOutsideWorkspace,
 };
 
 [[nodiscard]] constexpr const char* to_string(GoalRefusal r) noexcept {
@@ -83,6 +89,7 @@ enum class GoalRefusal : std::uint8_t {
     case GoalRefusal::kMkmpFailed: return "no base pose from the M-KMP";
     case GoalRefusal::kUnreachable: return "unreachable";
     case GoalRefusal::kUpdateFailed: return "T-KMP update failed";
+    case GoalRefusal::kOutsideWorkspace: return "target outside the workspace";
   }
   return "unknown";
 }

@@ -10,6 +10,7 @@
 /// validated in one place and forgotten in another.
 #include <cstdint>
 
+#include "wbl/control/workspace.hpp"
 #include "wbl/kinematics/whole_body.hpp"
 #include "wbl/skill/reference_clock.hpp"
 #include "wbl/status.hpp"
@@ -178,5 +179,14 @@ struct SkillError {
 /// Checks every field against the table (and the obstacle map against world::validate). kOk, or kInvalidConfig /
 /// kInvalidArgument (NaN/Inf) with *err naming the first field at fault.
 [[nodiscard]] Status validate(const SkillConfig& config, SkillError* err = nullptr) noexcept;
+
+/// The skill's workspace (wbl/control/workspace.hpp, frame W) from its obstacle map: the walls enclose the room
+/// (world::paper_lab()), so with walls it is their bounding box (x/y to their outer faces; EE z from the floor, 0 m,
+/// to the highest wall top) intersected with the model plausibility default (control::Workspace{}); with no wall,
+/// the default. Tables stand inside the room and do not bound it (a map of tables alone would otherwise confine the
+/// robot to a table's footprint). The controller gets it as ControllerConfig::workspace (Skill::init) and the goal
+/// policy refuses a target outside it (GoalRefusal::kOutsideWorkspace), so both bound the same box. The result may
+/// be empty (walls beyond the default box): control::validate refuses it, and so does Skill::init.
+[[nodiscard]] control::Workspace skill_workspace(const world::ObstacleMap& obstacles) noexcept;
 
 }  // namespace wbl::skill
