@@ -1,4 +1,5 @@
 #include "wbl/sim/scenario.hpp"
+#include "wbl/sim/simulator.hpp"
 
 #include <sys/stat.h>
 
@@ -120,6 +121,11 @@ bool parse_box(Ctx& c, const std::string& key, const std::vector<std::string>& w
   one.boxes[0] = b;
   if (world::validate(one) != Status::kOk) {
     return c.fail(key, "needs x_min < x_max, y_min < y_max, 0 < top <= 100 m and |coordinates| <= 1000 m");
+  }
+  if (!(b.x_max - b.x_min > SimConfig::kMinObstacleSide && b.y_max - b.y_min > SimConfig::kMinObstacleSide)) {
+    return c.fail(key, "a side of " + num(std::min(b.x_max - b.x_min, b.y_max - b.y_min)) +
+                           " m: the simulator needs every side thicker than " + num(SimConfig::kMinObstacleSide) +
+                           " m (Box2D's polygon skin)");
   }
   s.obstacles.boxes[static_cast<std::size_t>(s.obstacles.count++)] = b;
   s.obstacle_lines.push_back(c.line);

@@ -68,32 +68,37 @@ struct Simulator::Physics {
   double base_hx = 0.0, base_hy = 0.0;  ///< true half sizes
 };
 
-Status SimConfig::validate() const noexcept {
-  if (step_us == 0 || step_us > 100000) return Status::kInvalidConfig;
-  if (velocity_iterations < 1 || position_iterations < 1) return Status::kInvalidConfig;
+Status SimConfig::validate(const char** field) const noexcept {
+  auto bad = [field](const char* f) noexcept {
+    if (field != nullptr) *field = f;
+    return Status::kInvalidConfig;
+  };
+  if (step_us == 0 || step_us > 100000) return bad("step_us");
+  if (velocity_iterations < 1 || position_iterations < 1) return bad("solver iterations");
   const double pos[] = {base_length, base_width, base_mass, base_max_force, base_max_torque};
   for (double v : pos) {
-    if (!(std::isfinite(v) && v > 0.0)) return Status::kInvalidConfig;
+    if (!(std::isfinite(v) && v > 0.0)) return bad("base geometry or force limits");
   }
-  if (base_length <= 2 * b2_polygonRadius || base_width <= 2 * b2_polygonRadius) return Status::kInvalidConfig;
-  if (!(std::isfinite(arm_lag_s) && arm_lag_s >= 0.0)) return Status::kInvalidConfig;
-  if (!ok(shaper.validate()) || !ok(kinematics::validate(mount))) return Status::kInvalidConfig;
-  if (!base_start.allFinite() || !object_start.allFinite()) return Status::kInvalidConfig;
+  if (base_length <= kMinObstacleSide || base_width <= kMinObstacleSide) return bad("footprint");
+  if (!(std::isfinite(arm_lag_s) && arm_lag_s >= 0.0)) return bad("arm_lag");
+  if (!ok(shaper.validate())) return bad("base command shaper");
+  if (!ok(kinematics::validate(mount))) return bad("mount");
+  if (!base_start.allFinite()) return bad("base_start");
+  if (!object_start.allFinite()) return bad("object_start");
   // Box2D is float32: keep the scene near the origin (Box2D 2.4 manual, quantization).
-  if (std::abs(base_start[0]) > 20.0 || std::abs(base_start[1]) > 20.0) return Status::kInvalidConfig;
+  if (std::abs(base_start[0]) > 20.0 || std::abs(base_start[1]) > 20.0) return bad("base_start");
   for (int j = 0; j < kArmDof; ++j) {
-    if (!(arm_start[j] >= panda::kQMin[j] && arm_start[j] <= panda::kQMax[j])) return Status::kInvalidConfig;
+    if (!(arm_start[j] >= panda::kQMin[j] && arm_start[j] <= panda::kQMax[j])) return bad("arm_start");
   }
-  if (world::validate(obstacles) != Status::kOk) return Status::kInvalidConfig;
+  if (world::validate(obstacles) != Status::kOk) return bad("obstacles");
+  static_assert(kMinObstacleSide >= 2.0 * double(b2_polygonRadius), "a box must be thicker than its two skins");
   for (int i = 0; i < obstacles.count; ++i) {
     const world::Obstacle& b = obstacles.boxes[static_cast<std::size_t>(i)];
-    if (!(b.x_max - b.x_min > 2 * b2_polygonRadius && b.y_max - b.y_min > 2 * b2_polygonRadius)) {
-      return Status::kInvalidConfig;
-    }
+    if (!(b.x_max - b.x_min > kMinObstacleSide && b.y_max - b.y_min > kMinObstacleSide)) return bad("obstacles");
   }
-  if (!(std::isfinite(capture_tolerance) && capture_tolerance > 0.0)) return Status::kInvalidConfig;
-  if (arm_model != ArmModel::kKinematic && arm_model != ArmModel::kDynamic) return Status::kInvalidConfig;
-  if (!ok(arm_dynamics.validate())) return Status::kInvalidConfig;
+  if (!(std::isfinite(capture_tolerance) && capture_tolerance > 0.0)) return bad("capture_tolerance");
+  if (arm_model != ArmModel::kKinematic && arm_model != ArmModel::kDynamic) return bad("arm");
+  if (!ok(arm_dynamics.validate())) return bad("arm dynamics (payload)");
   return Status::kOk;
 }
 
@@ -108,7 +113,7 @@ Simulator::Simulator() = default;
 Simulator::~Simulator() = default;
 
 Status Simulator::configure(const SimConfig& cfg) {
-  if (!ok(cfg.validate())) return Status::kInvalidConfig;
+  if (!ok(cfg.validate())) return Status::kInvalidConfig;  // the caller names the field with cfg.validate(&field)
   if (!ok(arm_dyn_.configure(cfg.arm_dynamics))) return Status::kInvalidConfig;
   cfg_ = cfg;
   configured_ = true;

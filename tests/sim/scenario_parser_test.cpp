@@ -59,6 +59,8 @@ struct BadCase {
 TEST(ScenarioParser, EveryBadFieldIsNamedWithFileAndLine) {
   const BadCase cases[] = {
       {"name = a\nduration = abc\n", "bad.scn:2: duration: 'abc' is not a number"},
+      {"name = a\nduration = 5\ntable = 1 1.005 0 1 0.7\n",
+       "bad.scn:3: table: a side of 0.005 m: the simulator needs every side thicker than 0.02 m (Box2D's polygon skin)"},
       {"name = a\nduration = -1\n", "bad.scn:2: duration: -1 s is not in (0, 600] s"},
       {"name = a b\nduration = 1\n", "bad.scn:1: name: must be one word"},
       {"name = ../../x\nduration = 1\n", "bad.scn:1: name: must be one word of letters"},

@@ -29,6 +29,24 @@ SimConfig one_table(double face) {
   return c;
 }
 
+TEST(SimConfig, AnInvalidConfigurationNamesTheFieldAtFault) {
+  const char* field = "";
+  SimConfig c = SimConfig::defaults();
+  EXPECT_EQ(c.validate(&field), Status::kOk);
+  c.obstacles.boxes[0].x_max = c.obstacles.boxes[0].x_min + 0.5 * SimConfig::kMinObstacleSide;  // thinner than the skins
+  EXPECT_EQ(c.validate(&field), Status::kInvalidConfig);
+  EXPECT_STREQ(field, "obstacles");
+  c = SimConfig::defaults();
+  c.base_start[2] = std::nan("");
+  EXPECT_EQ(c.validate(&field), Status::kInvalidConfig);
+  EXPECT_STREQ(field, "base_start");
+  c = SimConfig::defaults();
+  c.arm_lag_s = -1.0;
+  EXPECT_EQ(c.validate(&field), Status::kInvalidConfig);
+  EXPECT_STREQ(field, "arm_lag");
+  EXPECT_EQ(c.validate(), Status::kInvalidConfig);  // no field asked for
+}
+
 TEST(Simulator, TimeAdvancesInExactIntegerMicroseconds) {
   Simulator s;
   ASSERT_EQ(s.configure(SimConfig::defaults()), Status::kOk);

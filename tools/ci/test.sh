@@ -6,24 +6,41 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 jobs=${WBL_JOBS:-$(nproc)}
 start=$(date +%s)
+# Per-tier wall times, printed at the end, also when a tier fails ("name seconds" lines in $times).
+times=$(mktemp)
+tier_start=$start
+tier_done() { echo "$1 $(( $(date +%s) - tier_start ))" >>"$times"; tier_start=$(date +%s); }
+print_times() {
+  echo "== tier times (wall, s; the background tier overlaps the ones after native) =="
+  while read -r n s; do printf '  %-22s %5d\n' "$n" "$s"; done <"$times"
+  printf '  %-22s %5d\n' total $(( $(date +%s) - start ))
+  rm -f "$times"
+}
+trap print_times EXIT
 
 tools/ci/install_deps.sh test
+tier_done install-deps
 
 echo "== tier: native (ci preset) =="
 cmake --preset ci >/dev/null
 cmake --build --preset ci -j "$jobs"
+tier_done native-build
 ctest --preset ci
+tier_done native-tests
 
 # The vcan tier needs only build/ci and spends its time in user-mode Linux system-call round trips (one guest
 # process, well under two cores), so it runs in the background beside the later tiers; its log is printed when it
 # ends and its exit status fails the run like any other tier's. WBL_SERIAL_TIERS=1 runs every tier in order.
 bg_pid="" bg_log="" bg_name=""
 # A failing foreground tier ends the run: take the background tier (and its user-mode Linux) down with it.
-trap 'if [ -n "$bg_pid" ]; then pkill -TERM -P "$bg_pid" 2>/dev/null; kill "$bg_pid" 2>/dev/null; fi' EXIT
+kill_tree() { local c; for c in $(pgrep -P "$1" 2>/dev/null); do kill_tree "$c"; done; kill -TERM "$1" 2>/dev/null; }
+trap 'if [ -n "$bg_pid" ]; then kill_tree "$bg_pid"; fi; print_times' EXIT
 if [ -e tools/ci/tiers/20-vcan.sh ] && [ "${WBL_SERIAL_TIERS:-0}" != 1 ]; then
   bg_name=20-vcan bg_log=$(mktemp)
   echo "== tier: $bg_name (background from here, log printed when it ends) =="
-  bash tools/ci/tiers/20-vcan.sh >"$bg_log" 2>&1 &
+  bg_start=$(date +%s)
+  ( rc=0; bash tools/ci/tiers/20-vcan.sh || rc=$?; echo "$bg_name $(( $(date +%s) - bg_start ))" >>"$times"; exit $rc ) \
+    >"$bg_log" 2>&1 &
   bg_pid=$!
 fi
 for tier in tools/ci/tiers/*.sh; do
@@ -32,10 +49,13 @@ for tier in tools/ci/tiers/*.sh; do
   [ "$name" = "$bg_name" ] && continue
   echo "== tier: $name =="
   bash "$tier"
+  tier_done "$name"
 done
 if [ -n "$bg_pid" ]; then
   rc=0
+  tier_start=$(date +%s)
   wait "$bg_pid" || rc=$?
+  tier_done "wait-for-$bg_name"
   bg_pid=""
   echo "== tier: $bg_name (background) log =="
   cat "$bg_log"

@@ -64,7 +64,11 @@ bool Runner::setup(const Scenario& scenario, const ModelData& model, const RunOp
   cfg.base_length = skill_config_.footprint.length;
   cfg.base_width = skill_config_.footprint.width;
   cfg.obstacles = skill_config_.obstacles;
-  if (const Status st = sim_.configure(cfg); !ok(st)) return fail(std::string("simulator configuration: ") + to_string(st));
+  if (const Status st = sim_.configure(cfg); !ok(st)) {
+    const char* field = "?";
+    (void)cfg.validate(&field);
+    return fail(scenario.file + ": simulator configuration: " + to_string(st) + ", field " + field);
+  }
 
   // The skill (firmware): KMPs built from the model with the configured kernels.
   if (!tkmp_) tkmp_ = std::make_unique<kmp::Tkmp>();

@@ -64,7 +64,12 @@ struct SimConfig {
   /// (the Franka Hand's fingers open 80 mm: a few cm of misalignment still grasp)
   double capture_tolerance = 0.03;
   world::ObstacleMap obstacles{};          ///< tables and walls (the skill configuration's map)
-  [[nodiscard]] Status validate() const noexcept;
+  /// [m] the thinnest obstacle side the plant can model: Box2D polygons carry a skin of b2_polygonRadius (10 mm,
+  /// box2d/b2_common.h) on every side (Box2D 2.4 manual, "Polygon Shapes"), so a box thinner than two skins has no
+  /// inside.
+  static constexpr double kMinObstacleSide = 0.02;
+  /// kOk, or kInvalidConfig with *field (if given) naming the first field at fault ("obstacles", "base_start", ...).
+  [[nodiscard]] Status validate(const char** field = nullptr) const noexcept;
   /// Paper defaults: the paper's lab, arm at the libfranka ready pose, base at the origin.
   [[nodiscard]] static SimConfig defaults() noexcept;
 };
