@@ -22,6 +22,8 @@
 /// Sequence file format: one problem per line, 196 whitespace-separated numbers:
 ///   A0 (6x10 row-major, 60) b0 (6) A1 (10x10 row-major, 100) b1 (10) lo (10) hi (10).
 /// Run pinned: taskset -c 1 ./wbl_bench_hqp
+#include <cstdio>
+#include <exception>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -280,7 +282,7 @@ int compare_json(int problems, std::uint64_t seed) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   int cold_n = 20000, ticks = 20000, repeats = 3;
   std::uint64_t seed = 0xBE7C4ULL;
   bool with_alglib = true;
@@ -405,4 +407,17 @@ int main(int argc, char** argv) {
   std::printf("\n");
   for (const auto& n : notes) std::printf("%s\n", n.c_str());
   return 0;
+}
+
+/// An exception that reaches here (a bug, or the C++ library refusing something the checks missed) is reported
+/// and ends the program with exit status 3, never an abort.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: internal error: %s\n", "wbl_bench_hqp", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "%s: internal error (unknown exception)\n", "wbl_bench_hqp");
+  }
+  return 3;
 }

@@ -8,6 +8,8 @@
 //                   thread every 2 s) on the synthetic task and a kinematic plant: latency + execution
 // Exit status: 0 = ran (and, with --require-rt, the setup was real-time and no watchdog trip), 1 = not real-time
 // with --require-rt or watchdog tripped, 2 = bad arguments.
+#include <cstdio>
+#include <exception>
 #include <pthread.h>
 #include <sched.h>
 
@@ -52,7 +54,7 @@ int usage() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   double seconds = 10.0;
   std::string body_name = "control", json;
   int worker_cpu = -1;
@@ -123,4 +125,17 @@ int main(int argc, char** argv) {
   }
   src.reset();  // joins the worker
   return (exit == wbl::rt::RunExit::kWatchdog || (require_rt && !rep.real_time())) ? 1 : 0;
+}
+
+/// An exception that reaches here (a bug, or the C++ library refusing something the checks missed) is reported
+/// and ends the program with exit status 3, never an abort.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: internal error: %s\n", "wbl_rt_loop", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "%s: internal error (unknown exception)\n", "wbl_rt_loop");
+  }
+  return 3;
 }

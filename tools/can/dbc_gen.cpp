@@ -2,12 +2,14 @@
 // tools/can/wbl_gateway.dbc is this program's output; tests/can checks the two agree signal by signal.
 // Usage: wbl_dbc_gen > tools/can/wbl_gateway.dbc
 #include <cstdio>
+#include <exception>
+#include <cstdio>
 
 #include "wbl/protocol/catalog.hpp"
 
 namespace p = wbl::protocol;
 
-int main() {
+static int run() {
   std::printf("VERSION \"wbl-gateway-1\"\n\n");
   std::printf("NS_ :\n\tCM_\n\tBA_DEF_\n\tBA_\n\tVAL_\n\tBA_DEF_DEF_\n\n");
   std::printf("BS_:\n\n");
@@ -53,4 +55,16 @@ int main() {
   std::printf("VAL_ %u STATE 0 \"Init\" 1 \"Running\" 2 \"Faulted\" ;\n", p::msg_id::kCtrlHeartbeat);
   std::printf("VAL_ %u STATE 0 \"Init\" 1 \"Running\" 2 \"Faulted\" ;\n", p::msg_id::kGwHeartbeat);
   return 0;
+}
+
+/// An exception that reaches here is reported and ends the program with exit status 3, never an abort.
+int main() {
+  try {
+    return run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wbl_dbc_gen: internal error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "wbl_dbc_gen: internal error (unknown exception)\n");
+  }
+  return 3;
 }

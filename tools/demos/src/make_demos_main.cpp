@@ -1,13 +1,15 @@
 // wbl_make_demos: writes the synthetic demonstrations (generator.hpp) as CSV files.
 //   wbl_make_demos [--seed S] [--count M] --out DIR
 #include <cstdio>
+#include <exception>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 
 #include "wbl/demos/generator.hpp"
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   std::uint64_t seed = 2402;  // default data set: arXiv 2402.13915 (paper ref. [16])
   std::string out;
   wbl::demos::GeneratorConfig cfg;
@@ -42,4 +44,17 @@ int main(int argc, char** argv) {
                 d.truth.t_pick, d.truth.t_place, d.samples.back().t);
   }
   return 0;
+}
+
+/// An exception that reaches here (a bug, or the C++ library refusing something the checks missed) is reported
+/// and ends the program with exit status 3, never an abort.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: internal error: %s\n", "wbl_make_demos", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "%s: internal error (unknown exception)\n", "wbl_make_demos");
+  }
+  return 3;
 }
