@@ -454,6 +454,7 @@ void Simulator::update_object() noexcept {
     obj_.grasped = false;
     obj_.placed = true;
     obj_.release_time = time_s();
+    obj_.release_position = obj_.position;
   }
   gripper_closed_ = close;
   if (obj_.grasped) obj_.position = ee_p_ + grasp_offset_;

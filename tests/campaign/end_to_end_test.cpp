@@ -159,5 +159,26 @@ TEST(CampaignEndToEnd, UnreachableTargetsAreCountedAsRefusedUpFront) {
   EXPECT_TRUE(high.refused_up_front);
 }
 
+TEST(CampaignEndToEnd, AnObjectTakenFromTheHandIsPickedAgainWhereItIsAndStillPlaced) {
+  // Edge family "move during the grasp" (seed 2026 case 5): the person takes the bottle out of the closing gripper
+  // and puts it 21 cm away. The skill picks it again there (timed like a reach, the demonstrated pick time being
+  // past) and moves the place via-point by the demonstrated pick-to-place interval; the run passes every check.
+  CampaignCase c;
+  c.file_name = "taken_from_the_hand.scn";
+  c.text = "name = taken_from_the_hand\nduration = 27\nobject_start = 3.687 0.423 0.930\n"
+           "place = 3.730 0.970 0.930\nbase_start = 0 0 0\nmove = 20.002 3.495 0.279 0.930\n";
+  const sim::ScenarioResult r = sim::parse_scenario(c.text, c.file_name);
+  ASSERT_TRUE(r.ok) << r.error;
+  c.parsed = true;
+  c.scenario = r.scenario;
+  const CaseResult res = run_case(c, model());
+  ASSERT_TRUE(res.ran);
+  std::string failed;
+  for (const std::string& f : res.failed_checks) failed += f + "; ";
+  EXPECT_TRUE(res.pass) << failed;
+  EXPECT_FALSE(res.unsafe());
+  EXPECT_EQ(res.refusals, 0);
+}
+
 }  // namespace
 }  // namespace wbl::campaign

@@ -104,6 +104,61 @@ TEST_F(Policy, DefaultIntentPicksInAGraspingSkillAndReachesInAReachingSkillOrWhi
   EXPECT_FALSE(g.pick);
 }
 
+TEST_F(Policy, AfterThePlaceAMovedObjectIsReachedNotCarriedOffAgain) {
+  SkillConfig grasping;
+  GoalContext done = ctx(10.0, 1.0);  // placed early (a logic check: the policy only reads the flag)
+  done.placed = true;
+  PlannedGoal g;
+  ASSERT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 0.9)), done, grasping, task(), task().pick_position, mkmp(), placement(), g,
+                      nullptr),
+            Status::kOk);
+  EXPECT_FALSE(g.pick);
+  EXPECT_EQ(g.goal.ee_velocity, Vec3::Zero()) << "a reach, at rest";
+  ASSERT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 0.9), hal::TargetIntent::kPick), done, grasping, task(), task().pick_position,
+                      mkmp(), placement(), g, nullptr),
+            Status::kOk);
+  EXPECT_TRUE(g.pick) << "a pick the person asks for is still a pick";
+}
+
+TEST_F(Policy, APickMovedTooCloseToTheDemonstratedPickTimeIsTimedLikeAReach) {
+  SkillConfig grasping;
+  const double rate = 1.0;
+  PlannedGoal g;
+  // Just before the learned pick (18 s), the object nudged 10 cm: too late to be there at 18 s.
+  const double t = task().tau_pick - 0.5 * kMinPickLead;
+  const Vec3 nudged = task().pick_position + Vec3(0.1, 0.0, 0.0);
+  GoalContext c = ctx(t, rate);
+  c.ee_position = task().pick_position;
+  ASSERT_EQ(plan_goal(obs(nudged), c, grasping, task(), task().pick_position, mkmp(), placement(), g, nullptr),
+            Status::kOk);
+  EXPECT_TRUE(g.pick);
+  EXPECT_NEAR(g.goal.t_via, c.tau_now + rate * kMinReachLead, 1e-9) << "the automatic reach lead";
+  // With kMinPickLead to spare, the demonstrated pick time stays.
+  c = ctx(task().tau_pick - 2.0 * kMinPickLead, rate);
+  ASSERT_EQ(plan_goal(obs(nudged), c, grasping, task(), task().pick_position, mkmp(), placement(), g, nullptr),
+            Status::kOk);
+  EXPECT_NEAR(g.goal.t_via, task().tau_pick, 1e-12);
+}
+
+TEST_F(Policy, ALatePickWithoutTheDemonstratedPickToPlaceIntervalBeforeTheSpanEndIsRefused) {
+  SkillConfig grasping;
+  PlannedGoal g;
+  GoalRefusal r = GoalRefusal::kNone;
+  // Pick at 21 s + the 6 s pick-to-place interval = 27 s > the 26 s span end.
+  GoalContext c = ctx(19.5, 1.0);
+  c.ee_position = task().pick_position;
+  EXPECT_EQ(plan_goal(obs(task().pick_position + Vec3(0.1, 0.0, 0.0)), c, grasping, task(), task().pick_position, mkmp(),
+                      placement(), g, &r),
+            Status::kOutOfDomain);
+  EXPECT_EQ(r, GoalRefusal::kViaOutsideSpan);
+  // A reach at the same moment is still taken (nothing has to follow it).
+  SkillConfig reaching;
+  reaching.grasp = false;
+  EXPECT_EQ(plan_goal(obs(task().pick_position + Vec3(0.1, 0.0, 0.0)), c, reaching, task(), task().pick_position,
+                      mkmp(), placement(), g, &r),
+            Status::kOk);
+}
+
 TEST_F(Policy, ATargetTheReferenceAlreadyEncodesMakesNoUpdateUnlessATimeIsAsked) {
   SkillConfig cfg;
   PlannedGoal g;

@@ -7,6 +7,7 @@
 
 #include "alloc_guard.hpp"
 #include "wbl/rt/synthetic_task.hpp"
+#include "wbl/skill/goal_policy.hpp"
 #include "wbl/skill/skill.hpp"
 
 namespace wbl::skill {
@@ -169,6 +170,58 @@ TEST_F(Fixture, ARunWithMovedTargetsAllocatesNothingAndEveryCommandIsSendable) {
   EXPECT_EQ(skill->counters().updates, 2u);
   EXPECT_EQ(skill->counters().safe_stop_ticks, 0u);
   EXPECT_EQ(skill->counters().ticks, 4000u);
+}
+
+TEST_F(Fixture, ARePlannedLatePickMovesThePlaceByTheDemonstratedIntervalOnTheNextTick) {
+  SkillConfig cfg = syn::skill_config();
+  cfg.grasp = true;
+  ASSERT_EQ(skill->init(cfg, image(), *tkmp, *mkmp), Status::kOk);
+  ASSERT_EQ(skill->start(input()), Status::kOk);
+  const TaskKnowledge& task = skill->task();
+  ASSERT_LT(task.tau_place + kMinReachLead, task.tau_end)
+      << "the synthetic span leaves room for a late pick and its place";
+  SkillOutput out;
+  // The place point, asked for at the start (as the simulator's person does).
+  hal::TargetObservation place = reach(task.place_position, 1, 0.0);
+  place.role = static_cast<std::uint8_t>(hal::TargetRole::kPlace);
+  place.intent = static_cast<std::uint8_t>(hal::TargetIntent::kDefault);
+  (void)skill->step(input(true, place), out);
+  ASSERT_TRUE(out.goal_event);
+  ASSERT_EQ(out.event.status, Status::kOk) << to_string(out.event.refusal);
+  // Run to just before the demonstrated pick.
+  std::uint32_t seq = 100;
+  int guard = 0;
+  while (skill->tau() < task.tau_pick - 0.5 * kMinPickLead && ++guard < 60000) {
+    (void)skill->step(input(), out);
+    plant.base_cmd = out.base;
+    plant.arm_cmd = out.arm;
+    ++plant.arm_writes;
+    plant.step(1e-3);
+  }
+  ASSERT_LT(guard, 60000);
+  // The object nudged 10 cm as the gripper is about to close: too late for the demonstrated pick time.
+  hal::TargetObservation nudge = reach(task.pick_position + Vec3(0.1, 0.0, 0.0), ++seq, 0.0);
+  nudge.intent = static_cast<std::uint8_t>(hal::TargetIntent::kPick);
+  (void)skill->step(input(true, nudge), out);
+  ASSERT_TRUE(out.goal_event);
+  ASSERT_EQ(out.event.status, Status::kOk) << to_string(out.event.refusal);
+  EXPECT_TRUE(out.event.pick);
+  const double pick_via = out.event.tau_via;
+  EXPECT_GT(pick_via, task.tau_pick) << "timed like a reach, after the demonstrated pick";
+  // The next tick (no target): the place via-point keeps the demonstrated pick-to-place interval.
+  plant.step(1e-3);
+  (void)skill->step(input(), out);
+  ASSERT_TRUE(out.goal_event);
+  EXPECT_EQ(out.event.role, hal::TargetRole::kPlace);
+  EXPECT_EQ(out.event.status, Status::kOk) << to_string(out.event.refusal) << " placement "
+                                           << static_cast<int>(out.event.placement);
+  EXPECT_TRUE(out.event.changed);
+  EXPECT_NEAR(out.event.tau_via, pick_via + (task.tau_place - task.tau_pick), 2e-3);
+  EXPECT_LT((out.event.target - skill->encoded_place()).norm(), 1e-12) << "the same place point";
+  // And only once.
+  plant.step(1e-3);
+  (void)skill->step(input(), out);
+  EXPECT_FALSE(out.goal_event);
 }
 
 TEST_F(Fixture, ARefusedTargetLeavesTheReferenceExactlyAsItWas) {

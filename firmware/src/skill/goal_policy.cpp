@@ -34,7 +34,8 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
     if (intent == hal::TargetIntent::kPick && !config.grasp) {
       return refuse(Status::kInvalidArgument, GoalRefusal::kPickNotInSkill);
     }
-    g.pick = intent == hal::TargetIntent::kPick || (intent == hal::TargetIntent::kDefault && config.grasp && !ctx.holding);
+    g.pick = intent == hal::TargetIntent::kPick ||
+             (intent == hal::TargetIntent::kDefault && config.grasp && !ctx.holding && !ctx.placed);
   }
   // Algorithm 1 step 1: has the desired EE position changed from what the reference encodes (or is it asked for
   // at a given time)?
@@ -54,7 +55,7 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
     if (!(tau_via > ctx.tau_anchor)) return refuse(Status::kOutOfDomain, GoalRefusal::kViaInPast);
   } else if (role == hal::TargetRole::kPlace) {
     tau_via = task.tau_place;
-  } else if (g.pick && task.tau_pick > ctx.tau_anchor) {
+  } else if (g.pick && task.tau_pick - ctx.tau_anchor >= ctx.time_rate * kMinPickLead) {
     tau_via = task.tau_pick;
   } else {
     const double lead = std::max(kMinReachLead, (target - ctx.ee_position).norm() / kAutoReachSpeed);
@@ -67,6 +68,12 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
   }
   if (!(tau_via > ctx.tau_anchor)) return refuse(Status::kOutOfDomain, GoalRefusal::kViaInPast);
   if (tau_via < task.tau_begin || tau_via > task.tau_end) {
+    return refuse(Status::kOutOfDomain, GoalRefusal::kViaOutsideSpan);
+  }
+  // A pick the skill times later than the demonstrated one needs the demonstrated pick-to-place interval after it
+  // (the skill then moves the place via-point, skill.cpp): without it the object would be carried to the span end.
+  if (g.pick && obs.via_time == 0 && tau_via > task.tau_pick &&
+      tau_via + (task.tau_place - task.tau_pick) > task.tau_end) {
     return refuse(Status::kOutOfDomain, GoalRefusal::kViaOutsideSpan);
   }
   g.goal.t_via = tau_via;

@@ -182,6 +182,8 @@ Status Skill::start(const SkillInput& in) noexcept {
   encoded_object_ = config_.grasp ? kNothingEncoded : task_.pick_position;
   encoded_object_tau_ = task_.tau_pick;
   encoded_place_ = config_.grasp ? kNothingEncoded : task_.place_position;
+  encoded_place_tau_ = task_.tau_place;
+  pending_place_tau_ = -1.0;
   have_object_sequence_ = have_place_sequence_ = false;
   counters_ = SkillCounters{};
   started_ = true;
@@ -286,7 +288,11 @@ void Skill::take_target(const SkillInput& in, SkillOutput& out) noexcept {
   have_last = true;
   last = obs.sequence;
   ++counters_.targets;
+  apply_target(obs, in, out);
+}
 
+void Skill::apply_target(const hal::TargetObservation& obs, const SkillInput& in, SkillOutput& out) noexcept {
+  const bool place = obs.role == static_cast<std::uint8_t>(hal::TargetRole::kPlace);
   GoalEvent& ev = out.event;
   ev = GoalEvent{};
   out.goal_event = true;
@@ -301,7 +307,10 @@ void Skill::take_target(const SkillInput& in, SkillOutput& out) noexcept {
   ctx.time_rate = config_.time_rate;  // the person's schedule maps to reference time at the nominal rate
   ctx.ee_position = ee_measured_;
   ctx.base_pose = BaseVec(in.base.x, in.base.y, in.base.yaw);
-  ctx.holding = gripper_.holding();
+  // A new object target while holding means the person took the object (gripper_policy.hpp: the gripper opens), so
+  // the object's goal is planned as for an empty hand: a pick of the object where it now is.
+  ctx.holding = gripper_.holding() && place;
+  ctx.placed = gripper_.placed();
   ev.tau_anchor = ctx.tau_anchor;
   PlannedGoal plan;
   GoalRefusal refusal = GoalRefusal::kNone;
@@ -348,11 +357,20 @@ void Skill::take_target(const SkillInput& in, SkillOutput& out) noexcept {
   }
   if (place) {
     encoded_place_ = ev.target;
+    if (plan.changed) encoded_place_tau_ = plan.goal.t_via;
     gripper_.set_place_point(ev.target);
   } else {
     encoded_object_ = ev.target;
     if (plan.changed) encoded_object_tau_ = plan.goal.t_via;
     gripper_.set_object_goal(plan.pick, ev.target, encoded_object_tau_);
+    // A pick the skill timed later than the demonstration (the person took the object from the hand, or moved it
+    // as the gripper closed) keeps the demonstrated pick-to-place interval: the place via-point moves with it. A
+    // pick the person timed keeps the person's schedule.
+    const double place_after = plan.goal.t_via + (task_.tau_place - task_.tau_pick);
+    const bool place_known = (encoded_place_ - kNothingEncoded).norm() > 0.0;  // no place asked for yet: none to move
+    if (plan.pick && plan.changed && obs.via_time == 0 && place_known && place_after > encoded_place_tau_) {
+      pending_place_tau_ = place_after;
+    }
   }
 }
 
@@ -360,6 +378,22 @@ void Skill::update(const SkillInput& in, SkillOutput& out) noexcept {
   if (!started_) return;
   // 5. Algorithm 1 for a new target, anchored at the next tick's reference time.
   if (in.have_target) take_target(in, out);
+  if (pending_place_tau_ >= 0.0 && !out.goal_event) {
+    // The moved place via-point (apply_target), as a place observation timed on the run clock.
+    hal::TargetObservation moved{};
+    moved.timestamp = in.now;
+    moved.sequence = place_sequence_;
+    moved.x = encoded_place_.x();
+    moved.y = encoded_place_.y();
+    moved.z = encoded_place_.z();
+    moved.valid = 1;
+    moved.role = static_cast<std::uint8_t>(hal::TargetRole::kPlace);
+    moved.intent = static_cast<std::uint8_t>(hal::TargetIntent::kDefault);
+    const double ahead_s = (pending_place_tau_ - tau_) / config_.time_rate;  // run time, the goal policy's mapping
+    moved.via_time = in.now + static_cast<hal::TimeUs>(std::llround(std::max(ahead_s, 0.0) * 1e6));
+    pending_place_tau_ = -1.0;
+    apply_target(moved, in, out);
+  }
   out.holding = gripper_.holding();
   // 6. The next tick's reference time.
   tau_ += clock_.rate() * kControlPeriodS;

@@ -134,6 +134,7 @@ PlantTruth plant_from_log(const RunRecord& run) {
       p.object.grasped = false;
       p.object.placed = true;
       p.object.release_time = r[k_t];
+      p.object.release_position = p.object.position;  // where the hand let go (the previous tick's position)
     }
     if (close) p.object.position = ee + offset;
     closed = close;
@@ -303,7 +304,10 @@ Summary summarize(const RunRecord& run, const Tolerances& tol) {
   s.grasp_velocity = obj.grasp_ee_velocity;
   s.object_final = obj.position;
   s.place_point = place != nullptr ? place->goal.target : run.task.place_position;
-  s.place_error_xy = std::hypot(obj.position[0] - s.place_point[0], obj.position[1] - s.place_point[1]);
+  // The place is judged where the gripper let the object go: a person may move it afterwards (that is a new
+  // target, not a place error).
+  const Vec3& placed_at = obj.placed ? obj.release_position : obj.position;
+  s.place_error_xy = std::hypot(placed_at[0] - s.place_point[0], placed_at[1] - s.place_point[1]);
   if (s.pick_required) {
     for (const auto& e : run.events) {
       if (e.goal.role == hal::TargetRole::kObject && e.goal.pick) s.requested_velocity = e.goal.velocity;
@@ -325,7 +329,8 @@ Summary summarize(const RunRecord& run, const Tolerances& tol) {
     add_check(s, "object placed", s.placed ? 1.0 : 0.0, 1.0, "", true,
               s.placed ? "t = " + fmt("%.3f", s.t_release) + " s" : "the gripper never opened at the place point");
     if (s.placed) {
-      add_check(s, "place error (x-y)", s.place_error_xy, tol.place, "m", false, "object at " + vec3(s.object_final));
+      add_check(s, "place error (x-y)", s.place_error_xy, tol.place, "m", false,
+                "released at " + vec3(obj.release_position) + "; now at " + vec3(s.object_final));
     }
   }
 

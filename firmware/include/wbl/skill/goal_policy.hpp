@@ -10,9 +10,13 @@
 ///    encodes (the demonstrated pick point A / place point B, or the last goal of that role), with no via time
 ///    asked for, makes no update;
 ///  - intent: an object is picked when the person asks for a pick, or by default when the skill grasps
-///    (SkillConfig::grasp) and holds nothing; otherwise it is reached. A pick asked of a reaching skill is refused;
+///    (SkillConfig::grasp), holds nothing and has not placed the object yet (after the place the task is done: a
+///    moved object is reached, not carried off again); otherwise it is reached. A pick asked of a reaching skill is
+///    refused;
 ///  - via time: the time the observation asks for (on the observation's clock), else the learned phase: the
-///    demonstrated pick time for a pick, the demonstrated place time for the place point, and for a reach the
+///    demonstrated pick time for a pick (when it is at least kMinPickLead ahead; a pick moved later is timed like
+///    a reach, and refused when the demonstrated pick-to-place interval after it would pass the span end), the
+///    demonstrated place time for the place point, and for a reach the
 ///    later of now + kMinReachLead and the time a kAutoReachSpeed approach would take, but no later than
 ///    kReachSpanEndMargin before the span end while that still leaves kMinReachLead (the governed clock keeps
 ///    the faster approach within the speed caps); a via time in the past or outside the T-KMP span is refused
@@ -48,6 +52,9 @@ inline constexpr double kUnchangedTolerance = 0.005;  ///< [m] target moves smal
 // the governed reference clock keeps the shorter approach within the speed caps.
 inline constexpr double kMinReachLead = 1.5;          ///< [s] run time: automatic reach via time at least this far
 inline constexpr double kAutoReachSpeed = 0.5;        ///< [m/s] automatic reach via time: distance / this speed
+/// [s] run time: a moved pick keeps the demonstrated pick time only if that is at least this far ahead (an object
+/// nudged as the gripper closes cannot be reached in the few ticks left; the pick is then timed like a reach)
+inline constexpr double kMinPickLead = 0.5;
 /// [s] reference time: an automatic reach via time is at least this far before the span end (a via-point closer to
 /// the end makes the KMP overshoot: its kernel has no data beyond the end to hold the reference)
 inline constexpr double kReachSpanEndMargin = 1.0;
@@ -103,6 +110,7 @@ struct GoalContext {
   Vec3 ee_position = Vec3::Zero(); ///< [m] W, measured EE
   BaseVec base_pose = BaseVec::Zero();  ///< [m, m, rad] W, measured base
   bool holding = false;            ///< the gripper holds the object
+  bool placed = false;             ///< the skill has placed the object (its pick-and-place is done)
 };
 
 /// A planned goal.

@@ -194,6 +194,8 @@ class Skill {
   void write_safe(const SkillInput& in, SkillOutput& out) noexcept;
   void count(const SkillOutput& out) noexcept;
   void take_target(const SkillInput& in, SkillOutput& out) noexcept;
+  /// Algorithm 1 for one observation (already known to be new): plan, update the reference, tell the gripper.
+  void apply_target(const hal::TargetObservation& obs, const SkillInput& in, SkillOutput& out) noexcept;
 
   SkillConfig config_{};
   TaskKnowledge task_{};
@@ -216,6 +218,10 @@ class Skill {
   Vec3 encoded_object_ = Vec3::Zero();
   double encoded_object_tau_ = 0.0;  ///< [s] reference time at which the reference passes encoded_object_
   Vec3 encoded_place_ = Vec3::Zero();
+  double encoded_place_tau_ = 0.0;   ///< [s] reference time of the place via-point
+  /// [s] a re-timed pick moved the place: its via-point goes to this reference time on the next tick without a
+  /// target (one T-KMP update per tick); < 0 = none pending
+  double pending_place_tau_ = -1.0;
   std::uint32_t object_sequence_ = 0, place_sequence_ = 0;
   bool have_object_sequence_ = false, have_place_sequence_ = false;
   SkillCounters counters_{};

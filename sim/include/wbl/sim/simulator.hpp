@@ -93,6 +93,7 @@ struct ObjectState {
   double grasp_time = -1.0;           ///< [s] time of the (last) grasp, -1 = none
   Vec3 grasp_ee_velocity = Vec3::Zero();  ///< [m/s] EE velocity at the grasp instant, frame W
   double release_time = -1.0;         ///< [s]
+  Vec3 release_position = Vec3::Zero();  ///< [m] W, where the (last) release left it (a person may move it later)
 };
 
 /// Arm limit bookkeeping (of the plant: what the arm actually did). The kinematic arm clamps velocity and
