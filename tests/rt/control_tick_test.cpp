@@ -333,6 +333,31 @@ TEST_F(Task, AsyncInstancesStayBitIdenticalAfterTheReplay) {
   }
 }
 
+TEST_F(Task, AsyncPortIsIdleOnlyWhenEveryRequestIsAppliedOrRejectedAndInForce) {
+  AsyncReactiveReference r;
+  ASSERT_EQ(r.init(kmp::ReactiveReference::Config{}, g_tkmp, g_tkmp_b, g_mkmp), Status::kOk);
+  ASSERT_EQ(r.start(0.0, synthetic::initial_ee(), BaseVec::Zero()), Status::kOk);
+  EXPECT_TRUE(r.idle());
+  kmp::Goal g;
+  g.ee_position = kTarget;
+  g.t_via = kTvia;
+  ASSERT_EQ(r.update(1.001, g, nullptr), Status::kOk);
+  EXPECT_FALSE(r.idle()) << "requested, not yet taken";
+  while (r.worker_poll()) {
+  }
+  EXPECT_FALSE(r.idle()) << "applied and published, but the tick still reads the old instance";
+  EXPECT_TRUE(r.begin_tick(1.001));
+  EXPECT_TRUE(r.idle());
+  // A rejected request (via time outside the span) is done too, with nothing to switch to.
+  g.t_via = 1e6;
+  ASSERT_EQ(r.update(1.002, g, nullptr), Status::kOk);
+  EXPECT_FALSE(r.idle());
+  while (r.worker_poll()) {
+  }
+  EXPECT_EQ(r.worker_stats().rejected, 1);
+  EXPECT_TRUE(r.idle());
+}
+
 TEST_F(Task, AsyncRejectedUpdateIsNotPublished) {
   AsyncReactiveReference r;
   ASSERT_EQ(r.init(kmp::ReactiveReference::Config{}, g_tkmp, g_tkmp_b, g_mkmp), Status::kOk);

@@ -378,7 +378,7 @@ void Skill::update(const SkillInput& in, SkillOutput& out) noexcept {
   if (!started_) return;
   // 5. Algorithm 1 for a new target, anchored at the next tick's reference time.
   if (in.have_target) take_target(in, out);
-  if (pending_place_tau_ >= 0.0 && !out.goal_event) {
+  if (pending_place_tau_ >= 0.0 && !out.goal_event && port_->idle()) {  // never supersede the pick's update
     // The moved place via-point (apply_target), as a place observation timed on the run clock.
     hal::TargetObservation moved{};
     moved.timestamp = in.now;

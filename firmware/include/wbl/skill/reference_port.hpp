@@ -31,6 +31,9 @@ class ReferencePort {
   [[nodiscard]] virtual Status update(double tau_anchor, const kmp::Goal& goal, kmp::GoalResult* result) noexcept = 0;
   /// True if update() completes before it returns.
   [[nodiscard]] virtual bool synchronous() const noexcept = 0;
+  /// True if no requested update is still outstanding (every request applied or rejected, and the reference in
+  /// force is the newest): a follow-up update requested now cannot supersede one the skill still counts on.
+  [[nodiscard]] virtual bool idle() const noexcept = 0;
 };
 
 /// set_goal() inside the call.
@@ -48,6 +51,7 @@ class InlineReference final : public ReferencePort {
     return ref_.set_goal(tau_anchor, goal, result);
   }
   [[nodiscard]] bool synchronous() const noexcept override { return true; }
+  [[nodiscard]] bool idle() const noexcept override { return true; }
 
  private:
   kmp::ReactiveReference& ref_;

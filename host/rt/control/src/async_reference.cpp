@@ -55,6 +55,11 @@ Status AsyncReactiveReference::update(double t_anchor, const kmp::Goal& goal, km
   return Status::kOk;
 }
 
+bool AsyncReactiveReference::idle() const noexcept {
+  return done_seq_.load(std::memory_order_acquire) + 1 == next_seq_ &&
+         published_.load(std::memory_order_acquire) == reading_local_;
+}
+
 void AsyncReactiveReference::wake_worker() noexcept {
   wake_.fetch_add(1, std::memory_order_release);
   wake_.notify_one();
@@ -95,12 +100,14 @@ bool AsyncReactiveReference::worker_poll() noexcept {
   worker_stats_.last_status = st;
   if (!ok(st)) {
     ++worker_stats_.rejected;  // model unchanged (set_goal's guarantee): both instances still equal
+    done_seq_.store(pending_.seq, std::memory_order_release);
     return true;
   }
   history_[static_cast<std::size_t>(history_count_ % kHistory)] = pending_;
   ++history_count_;
   ++applied_[static_cast<std::size_t>(standby)];
   anchor_[static_cast<std::size_t>(standby)] = pending_.t_anchor;
+  done_seq_.store(pending_.seq, std::memory_order_release);  // before the publish: idle() reads them in order
   published_.store(static_cast<std::uint8_t>(standby), std::memory_order_release);
   ++worker_stats_.applied;
   return true;

@@ -62,6 +62,8 @@ class AsyncReactiveReference final : public skill::ReferencePort {
   /// *result is not filled (the worker reports the outcome in worker_stats()).
   [[nodiscard]] Status update(double t_anchor, const kmp::Goal& goal, kmp::GoalResult* result) noexcept override;
   [[nodiscard]] bool synchronous() const noexcept override { return false; }
+  /// Every request so far was applied or rejected by the worker, and the tick reads the newest published instance.
+  [[nodiscard]] bool idle() const noexcept override;
   [[nodiscard]] const TickStats& tick_stats() const noexcept { return tick_stats_; }
 
   // ---- worker side (one non-real-time thread) ----
@@ -91,6 +93,7 @@ class AsyncReactiveReference final : public skill::ReferencePort {
   std::atomic<std::uint8_t> published_{0};  // worker -> tick: newest complete instance
   std::atomic<std::uint8_t> reading_{0};    // tick -> worker: instance the tick reads
   std::atomic<std::uint32_t> wake_{0};
+  std::atomic<std::uint64_t> done_seq_{0};  // worker -> tick: newest request applied or rejected
   std::array<double, 2> anchor_{0.0, 0.0};  // written by the worker before publishing that instance
   // tick-owned
   int reading_local_ = 0;
