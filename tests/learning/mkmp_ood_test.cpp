@@ -15,7 +15,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "dense_kmp_oracle.hpp"
+#include "../kmp/kmp_oracle.hpp"
 #include "shipped_model_util.hpp"
 #include "wbl/demos/scene.hpp"
 #include "wbl/kmp/kmp.hpp"
@@ -41,17 +41,27 @@ std::vector<Vec3> beyond_table_ends() {
   return g;
 }
 
-test::DenseKmpOracle oracle(const model::ModelImage& m, bool with_prior) {
-  const int n = m.mkmp.count;
-  Eigen::MatrixXd s(n, 3), mu(n, 3), sg(3 * n, 3);
-  for (int i = 0; i < n; ++i) {
-    s.row(i) = m.mkmp.points[static_cast<std::size_t>(i)].s.transpose();
-    mu.row(i) = m.mkmp.points[static_cast<std::size_t>(i)].mu.transpose();
-    sg.block(3 * i, 0, 3, 3) = m.mkmp.points[static_cast<std::size_t>(i)].sigma;
+/// The shipped M-KMP through the independent dense oracle of eq. 3 (tests/kmp/kmp_oracle.hpp).
+kmp::test::DenseOracle oracle(const model::ModelImage& m, bool with_prior) {
+  kmp::test::OracleOptions o;
+  o.input_dim = 3;
+  o.output_dim = 3;
+  o.deriv_pairs = 0;
+  o.length_scale = m.mkmp_hyper.length_scale;
+  o.lambda1 = m.mkmp_hyper.lambda1;
+  o.prior_offset = with_prior ? Eigen::VectorXd(m.mkmp_prior.offset) : Eigen::VectorXd::Zero(3);
+  o.prior_gain = with_prior ? Eigen::MatrixXd(m.mkmp_prior.gain) : Eigen::MatrixXd::Zero(3, 3);
+  kmp::test::DenseOracle d(o);
+  for (int i = 0; i < m.mkmp.count; ++i) {
+    const auto& pt = m.mkmp.points[static_cast<std::size_t>(i)];
+    kmp::test::OraclePoint p;
+    p.s = pt.s;
+    p.mu = pt.mu;
+    p.sigma = pt.sigma;
+    p.obs = {0, 1, 2};
+    d.add(p);
   }
-  const Eigen::VectorXd off = with_prior ? Eigen::VectorXd(m.mkmp_prior.offset) : Eigen::VectorXd::Zero(3);
-  const Eigen::MatrixXd gain = with_prior ? Eigen::MatrixXd(m.mkmp_prior.gain) : Eigen::MatrixXd::Zero(3, 3);
-  return test::DenseKmpOracle(s, mu, sg, m.mkmp_hyper.length_scale, m.mkmp_hyper.lambda1, 0, off, gain);
+  return d;
 }
 
 struct Margins {
