@@ -218,8 +218,9 @@ TEST_F(Policy, ALateAutomaticReachComesForwardToTheSpanEndMarginOrIsRefused) {
             Status::kOk)
       << to_string(r);
   EXPECT_DOUBLE_EQ(g.goal.t_via, task().tau_end - kReachSpanEndMargin);
-  // At 24 s that would leave less than kMinReachLead: refused, not squeezed.
-  EXPECT_EQ(plan_goal(obs(far, hal::TargetIntent::kReach), ctx(24.0, 1.0), cfg, task(), task().pick_position, mkmp(),
+  // At 24.5 s that would leave less than kMinReachLead, and the capped lead (kMaxReachLead) ends past the span:
+  // refused, not squeezed.
+  EXPECT_EQ(plan_goal(obs(far, hal::TargetIntent::kReach), ctx(24.5, 1.0), cfg, task(), task().pick_position, mkmp(),
                       placement(), g, &r),
             Status::kOutOfDomain);
   EXPECT_EQ(r, GoalRefusal::kViaOutsideSpan);

@@ -58,11 +58,11 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
   } else if (g.pick && task.tau_pick - ctx.tau_anchor >= ctx.time_rate * kMinPickLead) {
     tau_via = task.tau_pick;
   } else {
-    const double lead = std::max(kMinReachLead, (target - ctx.ee_position).norm() / kAutoReachSpeed);
+    const double lead = std::clamp((target - ctx.ee_position).norm() / kAutoReachSpeed, kMinReachLead, kMaxReachLead);
     tau_via = ctx.tau_now + ctx.time_rate * lead;
     // Late in the span the automatic via time comes forward to kReachSpanEndMargin before the span end (the
     // governed clock keeps the faster approach within the speed caps), as long as that leaves kMinReachLead of
-    // run time at the nominal rate; otherwise the target is refused below.
+    // run time at the nominal rate; otherwise it stays, and a via time past the span end is refused below.
     const double latest = task.tau_end - kReachSpanEndMargin;
     if (tau_via > latest && latest - ctx.tau_now >= ctx.time_rate * kMinReachLead) tau_via = latest;
   }

@@ -17,7 +17,8 @@
 ///    demonstrated pick time for a pick (when it is at least kMinPickLead ahead; a pick moved later is timed like
 ///    a reach, and refused when the demonstrated pick-to-place interval after it would pass the span end), the
 ///    demonstrated place time for the place point, and for a reach the
-///    later of now + kMinReachLead and the time a kAutoReachSpeed approach would take, but no later than
+///    later of now + kMinReachLead and the time a kAutoReachSpeed approach would take, capped at now +
+///    kMaxReachLead, and no later than
 ///    kReachSpanEndMargin before the span end while that still leaves kMinReachLead (the governed clock keeps
 ///    the faster approach within the speed caps); a via time in the past or outside the T-KMP span is refused
 ///    (never clamped silently);
@@ -52,6 +53,10 @@ inline constexpr double kUnchangedTolerance = 0.005;  ///< [m] target moves smal
 // the governed reference clock keeps the shorter approach within the speed caps.
 inline constexpr double kMinReachLead = 1.5;          ///< [s] run time: automatic reach via time at least this far
 inline constexpr double kAutoReachSpeed = 0.5;        ///< [m/s] automatic reach via time: distance / this speed
+/// [s] run time: ... but at most the T-KMP kernel length ahead (SkillConfig's 2 s default), so that the reference
+/// goes to the target instead of falling back to the demonstration first; the governed clock keeps a longer
+/// distance within the speed caps
+inline constexpr double kMaxReachLead = 2.0;
 /// [s] run time: a moved pick keeps the demonstrated pick time only if that is at least this far ahead (an object
 /// nudged as the gripper closes cannot be reached in the few ticks left; the pick is then timed like a reach)
 inline constexpr double kMinPickLead = 0.5;

@@ -23,8 +23,9 @@ struct TaskTiming {
   double span_end = 25.34;   ///< [s] end of the T-KMP span: a via time after it is refused by the skill
 };
 
-/// The skill's rule for a reach without a via time (wbl/skill/goal_policy.hpp): the later of 2 s ahead and the
-/// distance at 0.25 m/s. Used to space the person's moves so that each target has its time.
+/// The person's pace: the next move waits at least the later of skill::kMinReachLead and the distance at
+/// skill::kAutoReachSpeed (wbl/skill/goal_policy.hpp), which is never before the skill's own automatic via time
+/// (the skill caps its lead at skill::kMaxReachLead). Used to space the moves so that each target has its time.
 [[nodiscard]] double auto_reach_lead(const Vec3& from, const Vec3& to) noexcept;
 
 /// The first table of world::paper_lab() (x 3.40-4.20 m, y -0.30-1.60 m, top 0.723 m).
