@@ -367,7 +367,7 @@ void Skill::apply_target(const hal::TargetObservation& obs, const SkillInput& in
     // as the gripper closed) keeps the demonstrated pick-to-place interval: the place via-point moves with it. A
     // pick the person timed keeps the person's schedule.
     const double place_after = plan.goal.t_via + (task_.tau_place - task_.tau_pick);
-    const bool place_known = (encoded_place_ - kNothingEncoded).norm() > 0.0;  // no place asked for yet: none to move
+    const bool place_known = encoded_place_ != kNothingEncoded;  // no place asked for yet: none to move
     if (plan.pick && plan.changed && obs.via_time == 0 && place_known && place_after > encoded_place_tau_) {
       pending_place_tau_ = place_after;
     }

@@ -761,12 +761,7 @@ bool prepare_output_dir(const std::string& dir, std::string* error) {
 bool write_report(const RunRecord& runner, const Summary& s, const std::string& dir, std::vector<std::string>* files,
                   std::string* error) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) {
-    if (error) *error = dir + ": cannot create the output folder (" + ec.message() + ")";
-    return false;
-  }
+  if (!prepare_output_dir(dir, error)) return false;
   auto put = [&](const std::string& name, const std::string& text) {
     const std::string p = (fs::path(dir) / name).string();
     std::ofstream f(p, std::ios::binary);
