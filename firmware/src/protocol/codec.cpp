@@ -1,6 +1,8 @@
 #include "wbl/protocol/codec.hpp"
 
 #include <cmath>
+#include <limits>
+#include <type_traits>
 
 #include "wbl/protocol/crc.hpp"
 
@@ -145,197 +147,276 @@ Status decode_values(const MessageSpec& m, const CanFrame& in, double* values) n
   return Status::kOk;
 }
 
-// ---- Typed wrappers ---------------------------------------------------------------------------------------------
+// ---- Typed messages: one field list per message ----------------------------------------------------------------
+// Layout<Msg>::fields() lists each signal of a message once: its index in the catalog's signal table, the catalog's
+// name for it, and the struct member it carries. The same list runs three ways: FieldsToValues fills the values
+// array encode_values() takes, ValuesToFields reads the array decode_values() fills, and CatalogCheck checks the
+// list against the catalog at compile time (the static_asserts below).
 namespace {
 
-constexpr const MessageSpec& kArmCmdSpec = kMessages[static_cast<int>(MessageKind::kArmCmd)];
-constexpr const MessageSpec& kArmStateSpec = kMessages[static_cast<int>(MessageKind::kArmState)];
-constexpr const MessageSpec& kBaseCmdSpec = kMessages[static_cast<int>(MessageKind::kBaseCmd)];
-constexpr const MessageSpec& kOdomSpec = kMessages[static_cast<int>(MessageKind::kBaseOdom)];
-constexpr const MessageSpec& kStopSpec = kMessages[static_cast<int>(MessageKind::kStop)];
-constexpr const MessageSpec& kClearSpec = kMessages[static_cast<int>(MessageKind::kClear)];
-constexpr const MessageSpec& kCtrlHbSpec = kMessages[static_cast<int>(MessageKind::kCtrlHeartbeat)];
-constexpr const MessageSpec& kGwHbSpec = kMessages[static_cast<int>(MessageKind::kGwHeartbeat)];
+template <class Msg>
+struct Layout;
 
-void put_arm(double* v, int q, int dq, int tau, const hal::ArmArray& a, const hal::ArmArray& b,
-             const hal::ArmArray& c) noexcept {
-  for (int j = 0; j < kArmDof; ++j) {
-    v[q + j] = a[static_cast<std::size_t>(j)];
-    v[dq + j] = b[static_cast<std::size_t>(j)];
-    v[tau + j] = c[static_cast<std::size_t>(j)];
+template <>
+struct Layout<ArmCommandMsg> {
+  static constexpr MessageKind kKind = MessageKind::kArmCmd;
+  template <class V, class M>
+  static constexpr void fields(V& v, M& m) noexcept {
+    v.field(sig::kArmCmdCounter, "COUNTER", m.counter);
+    v.field(sig::kArmCmdHold, "HOLD", m.hold);            // 1 = hold the current position, ignore q/dq/tau
+    v.joints(sig::kArmCmdQ, detail::kQNames, m.q);        // [rad]
+    v.joints(sig::kArmCmdDq, detail::kDqNames, m.dq);     // [rad/s]
+    v.joints(sig::kArmCmdTau, detail::kTauNames, m.tau);  // [Nm]
+    v.field(sig::kArmCmdGripper, "GRIPPER", m.gripper);   // 1 = close the gripper (grasp)
   }
-}
-void get_arm(const double* v, int q, int dq, int tau, hal::ArmArray& a, hal::ArmArray& b, hal::ArmArray& c) noexcept {
-  for (int j = 0; j < kArmDof; ++j) {
-    a[static_cast<std::size_t>(j)] = v[q + j];
-    b[static_cast<std::size_t>(j)] = v[dq + j];
-    c[static_cast<std::size_t>(j)] = v[tau + j];
+};
+
+template <>
+struct Layout<ArmStateMsg> {
+  static constexpr MessageKind kKind = MessageKind::kArmState;
+  template <class V, class M>
+  static constexpr void fields(V& v, M& m) noexcept {
+    v.field(sig::kArmStCounter, "COUNTER", m.counter);
+    v.field(sig::kArmStEcho, "CMD_ECHO", m.cmd_echo);  // counter of the last accepted ARM_CMD
+    v.field(sig::kArmStValid, "VALID", m.valid);
+    v.field(sig::kArmStHolding, "HOLDING", m.holding);
+    v.field(sig::kArmStLatched, "LATCHED", m.latched);
+    v.joints(sig::kArmStQ, detail::kQNames, m.q);        // [rad]
+    v.joints(sig::kArmStDq, detail::kDqNames, m.dq);     // [rad/s]
+    v.joints(sig::kArmStTau, detail::kTauNames, m.tau);  // [Nm]
   }
+};
+
+template <>
+struct Layout<BaseCommandMsg> {
+  static constexpr MessageKind kKind = MessageKind::kBaseCmd;
+  template <class V, class M>
+  static constexpr void fields(V& v, M& m) noexcept {
+    v.field(sig::kBaseCmdCounter, "COUNTER", m.counter);
+    v.field(sig::kBaseCmdStop, "STOP", m.stop);  // 1 = zero velocity now
+    v.field(sig::kBaseCmdVx, "VX", m.vx);        // [m/s] frame B
+    v.field(sig::kBaseCmdVy, "VY", m.vy);        // [m/s] frame B
+    v.field(sig::kBaseCmdWz, "WZ", m.wz);        // [rad/s] frame B
+  }
+};
+
+template <>
+struct Layout<BaseOdomMsg> {
+  static constexpr MessageKind kKind = MessageKind::kBaseOdom;
+  template <class V, class M>
+  static constexpr void fields(V& v, M& m) noexcept {
+    v.field(sig::kOdomCounter, "COUNTER", m.counter);
+    v.field(sig::kOdomEcho, "CMD_ECHO", m.cmd_echo);  // counter of the last accepted BASE_CMD
+    v.field(sig::kOdomValid, "VALID", m.valid);
+    v.field(sig::kOdomStopped, "STOPPED", m.stopped);
+    v.field(sig::kOdomLatched, "LATCHED", m.latched);
+    v.field(sig::kOdomX, "X", m.x);        // [m] pose of B in W
+    v.field(sig::kOdomY, "Y", m.y);        // [m]
+    v.field(sig::kOdomYaw, "YAW", m.yaw);  // [rad]
+    v.field(sig::kOdomVx, "VX", m.vx);     // [m/s] frame B
+    v.field(sig::kOdomVy, "VY", m.vy);     // [m/s] frame B
+    v.field(sig::kOdomWz, "WZ", m.wz);     // [rad/s] frame B
+  }
+};
+
+template <>
+struct Layout<StopMsg> {
+  static constexpr MessageKind kKind = MessageKind::kStop;
+  template <class V, class M>
+  static constexpr void fields(V& v, M& m) noexcept {
+    v.field(sig::kStopCounter, "COUNTER", m.counter);
+    v.field(sig::kStopReason, "REASON", m.reason);  // StopReason
+  }
+};
+
+template <>
+struct Layout<ClearMsg> {
+  static constexpr MessageKind kKind = MessageKind::kClear;
+  template <class V, class M>
+  static constexpr void fields(V& v, M& m) noexcept {
+    v.field(sig::kClearCounter, "COUNTER", m.counter);
+    v.constant(sig::kClearKey, "KEY", kClearKey);  // not a member: decode_values() already accepts only this key
+  }
+};
+
+template <>
+struct Layout<CtrlHeartbeatMsg> {
+  static constexpr MessageKind kKind = MessageKind::kCtrlHeartbeat;
+  template <class V, class M>
+  static constexpr void fields(V& v, M& m) noexcept {
+    v.field(sig::kCtrlHbCounter, "COUNTER", m.counter);
+    v.field(sig::kCtrlHbState, "STATE", m.state);    // NodeState
+    v.field(sig::kCtrlHbFaults, "FAULTS", m.faults);  // link_fault bits (link_monitor.hpp)
+  }
+};
+
+template <>
+struct Layout<GwHeartbeatMsg> {
+  static constexpr MessageKind kKind = MessageKind::kGwHeartbeat;
+  template <class V, class M>
+  static constexpr void fields(V& v, M& m) noexcept {
+    v.field(sig::kGwHbCounter, "COUNTER", m.counter);
+    v.field(sig::kGwHbState, "STATE", m.state);                // NodeState
+    v.field(sig::kGwHbLatch, "LATCH_REASON", m.latch_reason);  // latch_bit
+    v.field(sig::kGwHbRxCorrupt, "RX_CORRUPT", m.rx_corrupt);  // [frames] saturating count
+  }
+};
+
+constexpr std::size_t at(int index) noexcept { return static_cast<std::size_t>(index); }
+
+/// Encoder: message fields -> physical values (booleans 0/1, enums their code).
+struct FieldsToValues {
+  double* values;
+  template <class T>
+  void field(int i, const char* /*name*/, const T& x) noexcept {
+    values[at(i)] = static_cast<double>(x);
+  }
+  void joints(int i, const char* const (&/*names*/)[kArmDof], const hal::ArmArray& x) noexcept {
+    for (int j = 0; j < kArmDof; ++j) values[at(i + j)] = x[at(j)];
+  }
+  void constant(int i, const char* /*name*/, double x) noexcept { values[at(i)] = x; }
+};
+
+/// Decoder: physical values (in range: decode_values() checked them) -> message fields.
+struct ValuesToFields {
+  const double* values;
+  template <class T>
+  void field(int i, const char* /*name*/, T& x) noexcept {
+    const double v = values[at(i)];
+    if constexpr (std::is_same_v<T, bool>) {
+      x = v != 0.0;
+    } else if constexpr (std::is_enum_v<T>) {
+      x = static_cast<T>(static_cast<std::underlying_type_t<T>>(v));
+    } else {
+      x = static_cast<T>(v);
+    }
+  }
+  void joints(int i, const char* const (&/*names*/)[kArmDof], hal::ArmArray& x) noexcept {
+    for (int j = 0; j < kArmDof; ++j) x[at(j)] = values[at(i + j)];
+  }
+  void constant(int /*i*/, const char* /*name*/, double /*x*/) noexcept {}
+};
+
+// Not constexpr on purpose: CatalogCheck calls it where a field list disagrees with the catalog, which makes the
+// static_assert below non-constant, and the compiler then names the offending fields() line.
+void field_list_disagrees_with_catalog() noexcept {}
+
+constexpr bool same_name(const char* a, const char* b) noexcept {
+  for (; *a != '\0' && *a == *b; ++a, ++b) {
+  }
+  return *a == *b;
 }
-std::uint8_t u8(double v) noexcept { return static_cast<std::uint8_t>(v); }
+
+/// Compile-time check of a field list: every index names the catalog signal the list says, with a type that holds
+/// the signal's range, and every signal but the checksum is listed exactly once.
+struct CatalogCheck {
+  const MessageSpec* m;
+  bool listed[sig::kMaxSignals] = {};
+
+  template <class T>
+  constexpr void field(int i, const char* name, const T& /*x*/) noexcept {
+    const SignalSpec& s = claim(i, name);
+    if (!holds<T>(s)) field_list_disagrees_with_catalog();
+  }
+  constexpr void joints(int i, const char* const (&names)[kArmDof], const hal::ArmArray& /*x*/) noexcept {
+    for (int j = 0; j < kArmDof; ++j) {
+      if (claim(i + j, names[j]).kind != SignalKind::kValue) field_list_disagrees_with_catalog();
+    }
+  }
+  constexpr void constant(int i, const char* name, double x) noexcept {
+    const SignalSpec& s = claim(i, name);
+    if (!(x >= s.min && x <= s.max)) field_list_disagrees_with_catalog();
+  }
+  [[nodiscard]] constexpr bool every_signal_listed() const noexcept {
+    for (int i = 0; i < m->signal_count; ++i) {
+      if (!listed[at(i)] && m->signals[i].kind != SignalKind::kChecksum) return false;
+    }
+    return true;
+  }
+
+ private:
+  constexpr const SignalSpec& claim(int i, const char* name) noexcept {
+    if (i < 0 || i >= m->signal_count || i >= sig::kMaxSignals) {
+      field_list_disagrees_with_catalog();
+      return m->signals[0];
+    }
+    const SignalSpec& s = m->signals[i];
+    if (listed[at(i)] || s.kind == SignalKind::kChecksum || !same_name(s.name, name)) {
+      field_list_disagrees_with_catalog();
+    }
+    listed[at(i)] = true;
+    return s;
+  }
+  template <class T>
+  static constexpr bool holds(const SignalSpec& s) noexcept {
+    if constexpr (std::is_same_v<T, bool>) {
+      return s.kind == SignalKind::kFlag;
+    } else if constexpr (std::is_enum_v<T>) {
+      return s.kind == SignalKind::kEnum && s.factor == 1.0 && s.offset == 0.0 && s.min >= 0.0 &&
+             s.max <= static_cast<double>(std::numeric_limits<std::underlying_type_t<T>>::max());
+    } else if constexpr (std::is_integral_v<T>) {
+      return s.factor == 1.0 && s.offset == 0.0 && s.min >= static_cast<double>(std::numeric_limits<T>::min()) &&
+             s.max <= static_cast<double>(std::numeric_limits<T>::max());
+    } else {
+      return s.kind == SignalKind::kValue;
+    }
+  }
+};
+
+template <class Msg>
+constexpr bool fields_match_catalog() noexcept {
+  Msg msg{};
+  CatalogCheck check{&spec(Layout<Msg>::kKind)};
+  Layout<Msg>::fields(check, msg);
+  return check.every_signal_listed();
+}
+static_assert(fields_match_catalog<ArmCommandMsg>(), "ARM_CMD field list does not match kArmCmdSignals");
+static_assert(fields_match_catalog<ArmStateMsg>(), "ARM_STATE field list does not match kArmStateSignals");
+static_assert(fields_match_catalog<BaseCommandMsg>(), "BASE_CMD field list does not match kBaseCmdSignals");
+static_assert(fields_match_catalog<BaseOdomMsg>(), "BASE_ODOM field list does not match kBaseOdomSignals");
+static_assert(fields_match_catalog<StopMsg>(), "STOP field list does not match kStopSignals");
+static_assert(fields_match_catalog<ClearMsg>(), "CLEAR field list does not match kClearSignals");
+static_assert(fields_match_catalog<CtrlHeartbeatMsg>(), "CTRL_HEARTBEAT field list does not match kCtrlHbSignals");
+static_assert(fields_match_catalog<GwHeartbeatMsg>(), "GW_HEARTBEAT field list does not match kGwHbSignals");
+
+template <class Msg>
+Status encode_fields(const Msg& m, CanFrame& out) noexcept {
+  double values[sig::kMaxSignals] = {};
+  FieldsToValues to_values{values};
+  Layout<Msg>::fields(to_values, m);
+  return encode_values(spec(Layout<Msg>::kKind), values, out);
+}
+
+// `out` is written only when the frame is accepted.
+template <class Msg>
+Status decode_fields(const CanFrame& f, Msg& out) noexcept {
+  double values[sig::kMaxSignals] = {};
+  const Status s = decode_values(spec(Layout<Msg>::kKind), f, values);
+  if (s != Status::kOk) return s;
+  ValuesToFields to_fields{values};
+  Layout<Msg>::fields(to_fields, out);
+  return Status::kOk;
+}
 
 }  // namespace
 
-Status encode(const ArmCommandMsg& m, CanFrame& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  v[sig::kArmCmdCounter] = m.counter;
-  v[sig::kArmCmdHold] = m.hold ? 1.0 : 0.0;
-  v[sig::kArmCmdGripper] = m.gripper ? 1.0 : 0.0;
-  put_arm(v, sig::kArmCmdQ, sig::kArmCmdDq, sig::kArmCmdTau, m.q, m.dq, m.tau);
-  return encode_values(kArmCmdSpec, v, out);
-}
-Status decode(const CanFrame& f, ArmCommandMsg& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  const Status s = decode_values(kArmCmdSpec, f, v);
-  if (s != Status::kOk) return s;
-  out.counter = u8(v[sig::kArmCmdCounter]);
-  out.hold = v[sig::kArmCmdHold] != 0.0;
-  out.gripper = v[sig::kArmCmdGripper] != 0.0;
-  get_arm(v, sig::kArmCmdQ, sig::kArmCmdDq, sig::kArmCmdTau, out.q, out.dq, out.tau);
-  return Status::kOk;
-}
+Status encode(const ArmCommandMsg& m, CanFrame& out) noexcept { return encode_fields(m, out); }
+Status encode(const ArmStateMsg& m, CanFrame& out) noexcept { return encode_fields(m, out); }
+Status encode(const BaseCommandMsg& m, CanFrame& out) noexcept { return encode_fields(m, out); }
+Status encode(const BaseOdomMsg& m, CanFrame& out) noexcept { return encode_fields(m, out); }
+Status encode(const StopMsg& m, CanFrame& out) noexcept { return encode_fields(m, out); }
+Status encode(const ClearMsg& m, CanFrame& out) noexcept { return encode_fields(m, out); }
+Status encode(const CtrlHeartbeatMsg& m, CanFrame& out) noexcept { return encode_fields(m, out); }
+Status encode(const GwHeartbeatMsg& m, CanFrame& out) noexcept { return encode_fields(m, out); }
 
-Status encode(const ArmStateMsg& m, CanFrame& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  v[sig::kArmStCounter] = m.counter;
-  v[sig::kArmStEcho] = m.cmd_echo;
-  v[sig::kArmStValid] = m.valid ? 1.0 : 0.0;
-  v[sig::kArmStHolding] = m.holding ? 1.0 : 0.0;
-  v[sig::kArmStLatched] = m.latched ? 1.0 : 0.0;
-  put_arm(v, sig::kArmStQ, sig::kArmStDq, sig::kArmStTau, m.q, m.dq, m.tau);
-  return encode_values(kArmStateSpec, v, out);
-}
-Status decode(const CanFrame& f, ArmStateMsg& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  const Status s = decode_values(kArmStateSpec, f, v);
-  if (s != Status::kOk) return s;
-  out.counter = u8(v[sig::kArmStCounter]);
-  out.cmd_echo = u8(v[sig::kArmStEcho]);
-  out.valid = v[sig::kArmStValid] != 0.0;
-  out.holding = v[sig::kArmStHolding] != 0.0;
-  out.latched = v[sig::kArmStLatched] != 0.0;
-  get_arm(v, sig::kArmStQ, sig::kArmStDq, sig::kArmStTau, out.q, out.dq, out.tau);
-  return Status::kOk;
-}
-
-Status encode(const BaseCommandMsg& m, CanFrame& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  v[sig::kBaseCmdCounter] = m.counter;
-  v[sig::kBaseCmdStop] = m.stop ? 1.0 : 0.0;
-  v[sig::kBaseCmdVx] = m.vx;
-  v[sig::kBaseCmdVy] = m.vy;
-  v[sig::kBaseCmdWz] = m.wz;
-  return encode_values(kBaseCmdSpec, v, out);
-}
-Status decode(const CanFrame& f, BaseCommandMsg& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  const Status s = decode_values(kBaseCmdSpec, f, v);
-  if (s != Status::kOk) return s;
-  out.counter = u8(v[sig::kBaseCmdCounter]);
-  out.stop = v[sig::kBaseCmdStop] != 0.0;
-  out.vx = v[sig::kBaseCmdVx];
-  out.vy = v[sig::kBaseCmdVy];
-  out.wz = v[sig::kBaseCmdWz];
-  return Status::kOk;
-}
-
-Status encode(const BaseOdomMsg& m, CanFrame& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  v[sig::kOdomCounter] = m.counter;
-  v[sig::kOdomEcho] = m.cmd_echo;
-  v[sig::kOdomValid] = m.valid ? 1.0 : 0.0;
-  v[sig::kOdomStopped] = m.stopped ? 1.0 : 0.0;
-  v[sig::kOdomLatched] = m.latched ? 1.0 : 0.0;
-  v[sig::kOdomX] = m.x;
-  v[sig::kOdomY] = m.y;
-  v[sig::kOdomYaw] = m.yaw;
-  v[sig::kOdomVx] = m.vx;
-  v[sig::kOdomVy] = m.vy;
-  v[sig::kOdomWz] = m.wz;
-  return encode_values(kOdomSpec, v, out);
-}
-Status decode(const CanFrame& f, BaseOdomMsg& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  const Status s = decode_values(kOdomSpec, f, v);
-  if (s != Status::kOk) return s;
-  out.counter = u8(v[sig::kOdomCounter]);
-  out.cmd_echo = u8(v[sig::kOdomEcho]);
-  out.valid = v[sig::kOdomValid] != 0.0;
-  out.stopped = v[sig::kOdomStopped] != 0.0;
-  out.latched = v[sig::kOdomLatched] != 0.0;
-  out.x = v[sig::kOdomX];
-  out.y = v[sig::kOdomY];
-  out.yaw = v[sig::kOdomYaw];
-  out.vx = v[sig::kOdomVx];
-  out.vy = v[sig::kOdomVy];
-  out.wz = v[sig::kOdomWz];
-  return Status::kOk;
-}
-
-Status encode(const StopMsg& m, CanFrame& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  v[sig::kStopCounter] = m.counter;
-  v[sig::kStopReason] = static_cast<double>(m.reason);
-  return encode_values(kStopSpec, v, out);
-}
-Status decode(const CanFrame& f, StopMsg& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  const Status s = decode_values(kStopSpec, f, v);
-  if (s != Status::kOk) return s;
-  out.counter = u8(v[sig::kStopCounter]);
-  out.reason = static_cast<StopReason>(u8(v[sig::kStopReason]));
-  return Status::kOk;
-}
-
-Status encode(const ClearMsg& m, CanFrame& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  v[sig::kClearCounter] = m.counter;
-  v[sig::kClearKey] = kClearKey;
-  return encode_values(kClearSpec, v, out);
-}
-Status decode(const CanFrame& f, ClearMsg& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  const Status s = decode_values(kClearSpec, f, v);
-  if (s != Status::kOk) return s;
-  out.counter = u8(v[sig::kClearCounter]);
-  return Status::kOk;
-}
-
-Status encode(const CtrlHeartbeatMsg& m, CanFrame& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  v[sig::kCtrlHbCounter] = m.counter;
-  v[sig::kCtrlHbState] = static_cast<double>(m.state);
-  v[sig::kCtrlHbFaults] = m.faults;
-  return encode_values(kCtrlHbSpec, v, out);
-}
-Status decode(const CanFrame& f, CtrlHeartbeatMsg& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  const Status s = decode_values(kCtrlHbSpec, f, v);
-  if (s != Status::kOk) return s;
-  out.counter = u8(v[sig::kCtrlHbCounter]);
-  out.state = static_cast<NodeState>(u8(v[sig::kCtrlHbState]));
-  out.faults = static_cast<std::uint16_t>(v[sig::kCtrlHbFaults]);
-  return Status::kOk;
-}
-
-Status encode(const GwHeartbeatMsg& m, CanFrame& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  v[sig::kGwHbCounter] = m.counter;
-  v[sig::kGwHbState] = static_cast<double>(m.state);
-  v[sig::kGwHbLatch] = m.latch_reason;
-  v[sig::kGwHbRxCorrupt] = m.rx_corrupt;
-  return encode_values(kGwHbSpec, v, out);
-}
-Status decode(const CanFrame& f, GwHeartbeatMsg& out) noexcept {
-  double v[sig::kMaxSignals] = {};
-  const Status s = decode_values(kGwHbSpec, f, v);
-  if (s != Status::kOk) return s;
-  out.counter = u8(v[sig::kGwHbCounter]);
-  out.state = static_cast<NodeState>(u8(v[sig::kGwHbState]));
-  out.latch_reason = u8(v[sig::kGwHbLatch]);
-  out.rx_corrupt = static_cast<std::uint16_t>(v[sig::kGwHbRxCorrupt]);
-  return Status::kOk;
-}
+Status decode(const CanFrame& f, ArmCommandMsg& out) noexcept { return decode_fields(f, out); }
+Status decode(const CanFrame& f, ArmStateMsg& out) noexcept { return decode_fields(f, out); }
+Status decode(const CanFrame& f, BaseCommandMsg& out) noexcept { return decode_fields(f, out); }
+Status decode(const CanFrame& f, BaseOdomMsg& out) noexcept { return decode_fields(f, out); }
+Status decode(const CanFrame& f, StopMsg& out) noexcept { return decode_fields(f, out); }
+Status decode(const CanFrame& f, ClearMsg& out) noexcept { return decode_fields(f, out); }
+Status decode(const CanFrame& f, CtrlHeartbeatMsg& out) noexcept { return decode_fields(f, out); }
+Status decode(const CanFrame& f, GwHeartbeatMsg& out) noexcept { return decode_fields(f, out); }
 
 Status decode_any(const CanFrame& f, AnyMessage& out) noexcept {
   MessageKind k{};
