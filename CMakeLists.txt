@@ -74,3 +74,8 @@ endif()
 if(PROJECT_IS_TOP_LEVEL)
   include(WblInstall)
 endif()
+
+# ---- Lint: check-format, format, check-tidy over firmware/ and hal/ (cmake/WblLint.cmake) ------------------------
+if(PROJECT_IS_TOP_LEVEL)
+  include(WblLint)
+endif()

@@ -16,12 +16,13 @@ what=${1:-all}
 run_pkgs=(cmake ninja-build g++ libeigen3-dev libbox2d-dev librsvg2-bin)
 # test: the suite and its tiers. GoogleTest, Google Benchmark, KDL and ALGLIB (oracles); can-utils, user-mode
 # Linux and iproute2 (vcan tier); valgrind (instruction budgets); the cross and bare-metal toolchains; clang and its
-# runtime (fuzzers); Node.js, npm and Chromium (the report tests: MCAP read back with the official reader, the
-# replay page in a real browser); debootstrap (the fresh-machine tier).
+# runtime (fuzzers); clang-format and clang-tidy (with run-clang-tidy; the check-format and check-tidy steps of the
+# native tier); Node.js, npm and Chromium (the report tests: MCAP read back with the official reader, the replay page
+# in a real browser); debootstrap (the fresh-machine tier).
 test_pkgs=("${run_pkgs[@]}" libgtest-dev googletest libbenchmark-dev libalglib-dev liborocos-kdl-dev pkg-config
            can-utils user-mode-linux iproute2 valgrind g++-aarch64-linux-gnu qemu-user
            gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib clang libclang-rt-14-dev binutils
-           nodejs npm chromium debootstrap)
+           clang-format clang-tidy nodejs npm chromium debootstrap)
 
 case "$what" in
   run) pkgs=("${run_pkgs[@]}") ;;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite, from a fresh Debian 12 machine: installs what it needs, builds, runs every tier.
-# Tiers: unit/integration tests (native, Release, -Werror). Each later tier is a script in tools/ci/tiers/ named
-# NN-<tier>.sh, run in order; each must exit non-zero on failure.
+# Tiers: unit/integration tests (native, Release, -Werror) and the lint targets check-format and check-tidy. Each
+# later tier is a script in tools/ci/tiers/ named NN-<tier>.sh, run in order; each must exit non-zero on failure.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 jobs=${WBL_JOBS:-$(nproc)}
@@ -27,6 +27,12 @@ cmake --build --preset ci -j "$jobs"
 tier_done native-build
 ctest --preset ci
 tier_done native-tests
+# Lint of firmware/ and hal/ (.clang-format, .clang-tidy on build/ci's compile database): both run, either fails.
+lint_rc=0
+cmake --build --preset ci --target check-format || lint_rc=1
+cmake --build --preset ci --target check-tidy || lint_rc=1
+tier_done native-lint
+[ $lint_rc -eq 0 ] || { echo "test.sh: check-format or check-tidy failed (output above)" >&2; exit 1; }
 
 # The vcan tier needs only build/ci and spends its time in user-mode Linux system-call round trips (one guest
 # process, well under two cores), so it runs in the background beside the later tiers; its log is printed when it
