@@ -47,10 +47,9 @@ Status CollisionRowBuilder::configure(const CollisionRowsConfig& config) noexcep
 
 void CollisionRowBuilder::offer(const Candidate& c) noexcept {
   // Insertion into the sorted buffer; when full the least urgent of buffer + candidate is dropped.
-  constexpr int cap = kHqpMaxInequalityRows;
-  if (kept_count_ == cap) {
+  if (kept_count_ == kHqpMaxInequalityRows) {
     ++dropped_;
-    if (!(c.key < kept_[cap - 1].key)) return;
+    if (!(c.key < kept_[kHqpMaxInequalityRows - 1].key)) return;
     --kept_count_;
   }
   int i = kept_count_;

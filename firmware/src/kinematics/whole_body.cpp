@@ -34,10 +34,8 @@ constexpr double kHandSin = -0.70710678118654752440;
 static_assert(panda::kHandYaw == -panda::kPi / 4, "kHandCos/kHandSin assume a -pi/4 hand yaw");
 
 inline void tcp_from_flange(const Pose& flange, Pose& tcp) noexcept {
-  constexpr double c = kHandCos;
-  constexpr double s = kHandSin;
   Mat3 rz;
-  rz << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+  rz << kHandCos, -kHandSin, 0.0, kHandSin, kHandCos, 0.0, 0.0, 0.0, 1.0;
   tcp.rotation = flange.rotation * rz;
   tcp.position = flange.position + flange.rotation.col(2) * panda::kHandTcpZ;
 }

@@ -228,10 +228,8 @@ void LinkMonitor::check_stream(Stream& s, const StreamConfig& c, std::uint16_t t
   const auto lag = static_cast<std::uint8_t>(sent - s.echo);
   if (s.echo_valid && lag <= cfg_.max_echo_lag) {
     synced = true;
-  } else if (synced && s.echo_valid) {
-    raise(lag_fault, now);
-  } else if (now - first_sent_us > cfg_.startup_grace_us) {
-    raise(lag_fault, now);
+  } else if ((synced && s.echo_valid) || now - first_sent_us > cfg_.startup_grace_us) {
+    raise(lag_fault, now);  // the echo fell behind after syncing, or never synced within the grace
   }
 }
 

@@ -44,13 +44,13 @@ ReachGeometry reach_geometry(const kinematics::MountConfig& mount, const BaseVec
 }
 
 ReachVerdict reach_verdict(const ArmReach& reach, const ReachGeometry& g) noexcept {
-  constexpr double tol = kGeometryTolerance;
-  if (g.rise < -reach.drop_max - tol) return ReachVerdict::kTooLow;
-  if (g.wrist_distance > reach.wrist_max + tol) return ReachVerdict::kTooFar;
-  if (g.wrist_distance < reach.wrist_min - tol || g.horizontal < reach.horizontal_min - tol) {
+  constexpr double kTol = kGeometryTolerance;
+  if (g.rise < -reach.drop_max - kTol) return ReachVerdict::kTooLow;
+  if (g.wrist_distance > reach.wrist_max + kTol) return ReachVerdict::kTooFar;
+  if (g.wrist_distance < reach.wrist_min - kTol || g.horizontal < reach.horizontal_min - kTol) {
     return ReachVerdict::kTooNear;
   }
-  if (std::fabs(g.bearing) > reach.cone + tol) return ReachVerdict::kNotInFront;
+  if (std::fabs(g.bearing) > reach.cone + kTol) return ReachVerdict::kNotInFront;
   return ReachVerdict::kInside;
 }
 

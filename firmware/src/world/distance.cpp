@@ -129,7 +129,7 @@ FootprintDistance footprint_distance(const Footprint& footprint, const BaseVec& 
                                      const Obstacle& obstacle) noexcept {
   const Rect r = footprint_rect(footprint, base_pose);
   const Pair k = corners(r, obstacle);
-  const FootprintDistance sat = separating_axis(r, obstacle, k);
+  FootprintDistance sat = separating_axis(r, obstacle, k);
   if (sat.distance <= 0.0) return sat;  // touching or overlapping
   // Apart: the closest pair of two disjoint convex polygons has a vertex of one of them.
   std::array<FootprintDistance, kFootprintVertexPairs> pairs;
