@@ -47,7 +47,7 @@
 #if defined(WBL_HQP_BENCH_SCENARIO)
 #include <memory>
 
-#include "wbl/sim/run/model_data.hpp"
+#include "wbl/sim/run/model_files.hpp"
 #include "wbl/sim/run/runner.hpp"
 #include "wbl/sim/scenario.hpp"
 #endif
@@ -131,11 +131,11 @@ bool scenario_sequence(const std::string& path, std::vector<WholeBodyHqpProblem>
     err = sr.error;
     return false;
   }
-  auto model = std::make_unique<wbl::sim::run::ModelData>();
+  auto model = std::make_unique<wbl::model::ModelImage>();
   const std::string model_path = !sr.scenario.model.empty() ? sr.scenario.model : wbl::sim::run::default_model_path();
-  if (!wbl::sim::run::load_model(model_path, *model, &err)) return false;
+  if (!wbl::sim::run::load_model_file(model_path, *model, &err)) return false;
   auto run = std::make_unique<wbl::sim::run::Runner>();
-  if (!run->setup(sr.scenario, *model, wbl::sim::run::RunOptions{}, &err)) return false;
+  if (!run->setup(sr.scenario, *model, model_path, wbl::sim::run::RunOptions{}, &err)) return false;
   out.reserve(run->tick_count());
   while (!run->done()) {
     run->tick();

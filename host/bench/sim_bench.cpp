@@ -19,13 +19,18 @@ namespace {
 
 using namespace wbl;
 
-const sim::run::ModelData* model() {
-  static std::unique_ptr<sim::run::ModelData> m = [] {
-    auto p = std::make_unique<sim::run::ModelData>();
+const std::string& model_path() {
+  static const std::string path = sim::run::default_model_path();
+  return path;
+}
+
+const model::ModelImage* model() {
+  static std::unique_ptr<model::ModelImage> m = [] {
+    auto p = std::make_unique<model::ModelImage>();
     std::string err;
-    if (!sim::run::load_model(sim::run::default_model_path(), *p, &err)) {
+    if (!sim::run::load_model_file(model_path(), *p, &err)) {
       std::fprintf(stderr, "sim_bench: %s\n", err.c_str());
-      return std::unique_ptr<sim::run::ModelData>();
+      return std::unique_ptr<model::ModelImage>();
     }
     return p;
   }();
@@ -46,7 +51,7 @@ void scenario_run(benchmark::State& state, const char* name) {
   double sim_seconds = 0.0;
   for (auto _ : state) {
     state.PauseTiming();  // setup = model/KMP init (O(n^3), once per run), not the simulation
-    if (!runner->setup(sr.scenario, *model(), opt, &err)) {
+    if (!runner->setup(sr.scenario, *model(), model_path(), opt, &err)) {
       state.SkipWithError(err.c_str());
       return;
     }
@@ -75,7 +80,9 @@ void BM_ScenarioSetup(benchmark::State& state) {
   }
   auto runner = std::make_unique<sim::run::Runner>();
   std::string err;
-  for (auto _ : state) benchmark::DoNotOptimize(runner->setup(sr.scenario, *model(), sim::run::RunOptions{}, &err));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(runner->setup(sr.scenario, *model(), model_path(), sim::run::RunOptions{}, &err));
+  }
 }
 BENCHMARK(BM_ScenarioSetup)->Unit(benchmark::kMillisecond)->Iterations(3);
 

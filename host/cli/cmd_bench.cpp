@@ -209,21 +209,20 @@ int cmd_bench(int argc, char** argv) {
   {
     static kmp::Tkmp tkmp;
     static kmp::Mkmp mkmp;
-    auto model = std::make_unique<sim::run::ModelData>();
-    const bool have_model = sim::run::load_model(sim::run::default_model_path(), *model, &error) &&
-                            ok(tkmp.init(kmp::KmpConfig{model->image.tkmp_hyper}, model->image.tkmp)) &&
-                            ok(mkmp.init(kmp::KmpConfig{model->image.mkmp_hyper}, model->image.mkmp,
-                                         model->image.mkmp_prior));
+    auto model = std::make_unique<model::ModelImage>();
+    const bool have_model = sim::run::load_model_file(sim::run::default_model_path(), *model, &error) &&
+                            ok(tkmp.init(kmp::KmpConfig{model->tkmp_hyper}, model->tkmp)) &&
+                            ok(mkmp.init(kmp::KmpConfig{model->mkmp_hyper}, model->mkmp, model->mkmp_prior));
     kmp::Tkmp& tk = have_model ? tkmp : rt::budget::synthetic_tkmp();
     const kmp::Mkmp& mk = have_model ? mkmp : rt::budget::synthetic_mkmp();
-    model_n = have_model ? model->image.tkmp.count : 100;
+    model_n = have_model ? model->tkmp.count : 100;
     kmp::ReactiveReference ref;
     const double t0 = tk.input_min()(0), t1 = tk.input_max()(0);
     ReferenceSample s0;
     if (ok(ref.init(kmp::ReactiveReference::Config{}, tk, mk)) && ok(ref.sample(t0, s0)) &&
         ok(ref.start(t0, s0.ee_position, s0.base_pose))) {
       const int reps = quick ? 100 : 400;
-      const Vec3 pick = have_model ? model->image.task.pick_position : Vec3(2.2, 0.9, 0.85);
+      const Vec3 pick = have_model ? model->task.pick_position : Vec3(2.2, 0.9, 0.85);
       for (int i = 0; i < reps; ++i) {
         const double t_now = t0 + (t1 - t0) * (0.05 + 0.5 * (i % 50) / 50.0);
         kmp::Goal g;
@@ -232,7 +231,7 @@ int cmd_bench(int argc, char** argv) {
         g.t_via = std::min(t1, t_now + 0.3 * (t1 - t0));
         if (have_model && i % 2 == 0) {
           g.velocity = kmp::GoalVelocity::kGiven;
-          g.ee_velocity = model->image.task.contact_velocity;
+          g.ee_velocity = model->task.contact_velocity;
         }
         const auto a = Clock::now();
         const Status st = ref.set_goal(t_now, g);
@@ -257,12 +256,12 @@ int cmd_bench(int argc, char** argv) {
   std::string sim_name;
   {
     const sim::ScenarioResult sr = sim::load_scenario(resolve_scenario(scenario_name));
-    auto model = std::make_unique<sim::run::ModelData>();
+    auto model = std::make_unique<model::ModelImage>();
     std::string mp = sr.ok && !sr.scenario.model.empty() ? sr.scenario.model : sim::run::default_model_path();
     auto runner = std::make_unique<sim::run::Runner>();
     sim::run::RunOptions opt;
     opt.keep_log = false;
-    if (sr.ok && sim::run::load_model(mp, *model, &error) && runner->setup(sr.scenario, *model, opt, &error)) {
+    if (sr.ok && sim::run::load_model_file(mp, *model, &error) && runner->setup(sr.scenario, *model, mp, opt, &error)) {
       const auto a = Clock::now();
       runner->run();
       sim_wall = us_since(a, Clock::now()) * 1e-6;

@@ -13,7 +13,7 @@
 #include "wbl/campaign/case_runner.hpp"
 #include "wbl/campaign/generator.hpp"
 #include "wbl/campaign/tally.hpp"
-#include "wbl/sim/run/model_data.hpp"
+#include "wbl/sim/run/model_files.hpp"
 
 namespace wbl::cli {
 namespace {
@@ -104,9 +104,13 @@ int cmd_campaign(int argc, char** argv) {
     return kExitUsage;
   }
   if (model_path.empty()) model_path = sim::run::default_model_path();
-  auto model = std::make_unique<sim::run::ModelData>();
+  auto model = std::make_unique<model::ModelImage>();
   std::string err;
-  if (!sim::run::load_model(model_path, *model, &err)) {
+  // The skill file beside the model is checked here too, so that a bad one stops the campaign before its first
+  // case (each case's runner reads it again at setup).
+  skill::SkillConfig model_skill;
+  if (!sim::run::load_model_file(model_path, *model, &err) ||
+      !sim::run::load_model_skill(model_path, model_skill, nullptr, &err)) {
     std::fprintf(stderr, "wbl campaign: %s\n", err.c_str());
     return kExitUsage;
   }
@@ -129,7 +133,7 @@ int cmd_campaign(int argc, char** argv) {
   RunLines lines{quiet};
   const auto wall0 = std::chrono::steady_clock::now();
   const std::vector<campaign::CaseResult> results =
-      campaign::run_cases(cases, *model, static_cast<int>(jobs), &print_case, &lines);
+      campaign::run_cases(cases, *model, model_path, static_cast<int>(jobs), &print_case, &lines);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const campaign::CampaignTally t = campaign::tally(results);
 

@@ -71,8 +71,8 @@ extern "C" void on_robot_signal(int) {
 #endif
 
 /// `--hal socketcan`: the skill on the loop runner against the gateway (or its emulator) over CAN.
-int run_on_robot(const sim::Scenario& sc, const sim::run::ModelData& model, const std::string& iface, bool lockstep,
-                 bool async_update, const std::string& out_dir, bool quiet) {
+int run_on_robot(const sim::Scenario& sc, const model::ModelImage& model, const std::string& model_path,
+                 const std::string& iface, bool lockstep, bool async_update, const std::string& out_dir, bool quiet) {
 #ifdef WBL_HAVE_SOCKETCAN
   auto run = std::make_unique<robot::RobotRun>();
   robot::RobotRunOptions opt;
@@ -80,7 +80,7 @@ int run_on_robot(const sim::Scenario& sc, const sim::run::ModelData& model, cons
   opt.lockstep = lockstep;
   opt.async_update = async_update;
   std::string err;
-  if (!run->setup(sc, model, opt, &err)) {
+  if (!run->setup(sc, model, model_path, opt, &err)) {
     std::fprintf(stderr, "wbl run: setup failed: %s\n", err.c_str());
     return 2;
   }
@@ -167,9 +167,13 @@ int cmd_run(int argc, char** argv) {
   if (!arm_arg.empty()) sc.dynamic_arm = arm_arg == "dynamic";
   const std::string model_path =
       !model_arg.empty() ? model_arg : (!sc.model.empty() ? sc.model : sim::run::default_model_path());
-  auto model = std::make_unique<sim::run::ModelData>();
+  auto model = std::make_unique<model::ModelImage>();
   std::string err;
-  if (!sim::run::load_model(model_path, *model, &err)) {
+  // The skill file beside the model is checked here too, so that a bad one is refused before anything is printed
+  // or created (the runner reads it again at setup).
+  skill::SkillConfig model_skill;
+  if (!sim::run::load_model_file(model_path, *model, &err) ||
+      !sim::run::load_model_skill(model_path, model_skill, nullptr, &err)) {
     std::fprintf(stderr, "wbl run: %s\n", err.c_str());
     return 2;
   }
@@ -184,10 +188,10 @@ int cmd_run(int argc, char** argv) {
     std::fprintf(stderr, "wbl run: %s\n", err.c_str());
     return 2;
   }
-  if (hal_arg == "socketcan") return run_on_robot(sc, *model, iface_arg, lockstep, async_update, out_dir, quiet);
+  if (hal_arg == "socketcan") return run_on_robot(sc, *model, model_path, iface_arg, lockstep, async_update, out_dir, quiet);
   auto runner = std::make_unique<sim::run::Runner>();
   sim::run::RunOptions run_opts{};
-  if (!runner->setup(sc, *model, run_opts, &err)) {
+  if (!runner->setup(sc, *model, model_path, run_opts, &err)) {
     std::fprintf(stderr, "wbl run: setup failed: %s\n", err.c_str());
     return 2;
   }

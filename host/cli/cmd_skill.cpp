@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "wbl/sim/run/model_data.hpp"
+#include "wbl/sim/run/model_files.hpp"
 #include "wbl/sim/scenario.hpp"
 #include "wbl/skill/skill_file.hpp"
 

@@ -15,7 +15,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_replay}/replay
 file(READ ${_replay}/replay.js WBL_REPLAY_JS)
 file(READ ${_replay}/replay.css WBL_REPLAY_CSS)
 configure_file(${_replay}/replay_assets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/replay_assets.cpp @ONLY)
-add_library(wbl_sim_run STATIC src/tick_log.cpp src/init_text.cpp src/runner.cpp src/row_writer.cpp src/model_data.cpp src/report.cpp
+add_library(wbl_sim_run STATIC src/tick_log.cpp src/init_text.cpp src/runner.cpp src/row_writer.cpp src/model_files.cpp src/report.cpp
             src/mcap_writer.cpp src/log_mcap.cpp src/replay_html.cpp ${CMAKE_CURRENT_BINARY_DIR}/replay_assets.cpp)
 add_library(wbl::sim_run ALIAS wbl_sim_run)
 target_include_directories(wbl_sim_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -18,7 +18,7 @@
 #include "wbl/campaign/case_runner.hpp"
 #include "wbl/campaign/generator.hpp"
 #include "wbl/campaign/tally.hpp"
-#include "wbl/sim/run/model_data.hpp"
+#include "wbl/sim/run/model_files.hpp"
 
 namespace wbl::campaign {
 namespace {
@@ -32,11 +32,16 @@ std::string read_text(const fs::path& p) {
   return o.str();
 }
 
-const sim::run::ModelData& model() {
+const std::string& model_path() {
+  static const std::string path = sim::run::default_model_path();
+  return path;
+}
+
+const model::ModelImage& model() {
   static const auto m = [] {
-    auto d = std::make_unique<sim::run::ModelData>();
+    auto d = std::make_unique<model::ModelImage>();
     std::string err;
-    EXPECT_TRUE(sim::run::load_model(sim::run::default_model_path(), *d, &err)) << err;
+    EXPECT_TRUE(sim::run::load_model_file(model_path(), *d, &err)) << err;
     return d;
   }();
   return *m;
@@ -96,7 +101,7 @@ TEST(CampaignEndToEnd, ProgramWritesValidJsonWhoseCountsAddUpAndExitsWithItsAcce
   EXPECT_NE(read_text(dir / "campaign.md").find(j["verdict"].string), std::string::npos);
 
   // The same campaign in this process on one thread gives the program's file (two threads) byte for byte.
-  const std::vector<CaseResult> one = run_cases(reach_cases(), model(), 1);
+  const std::vector<CaseResult> one = run_cases(reach_cases(), model(), model_path(), 1);
   const CampaignInfo info{1, 3, "reach", sim::run::default_model_path()};
   EXPECT_EQ(campaign_json(info, one, tally(one)), text);
   for (const auto& c : reach_cases()) EXPECT_EQ(read_text(dir / c.file_name), c.text);
@@ -106,7 +111,7 @@ TEST(CampaignEndToEnd, ProgramWritesValidJsonWhoseCountsAddUpAndExitsWithItsAcce
 
 TEST(CampaignEndToEnd, ResultsDoNotDependOnTheNumberOfThreads) {
   const auto cases = reach_cases();
-  const auto a = run_cases(cases, model(), 1), b = run_cases(cases, model(), 3);
+  const auto a = run_cases(cases, model(), model_path(), 1), b = run_cases(cases, model(), model_path(), 3);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(b[i].index, static_cast<int>(i));
@@ -125,7 +130,7 @@ TEST(CampaignEndToEnd, AShippedScenarioThatPassesCountsAsPassedAndSafe) {
   ASSERT_TRUE(r.ok) << r.error;
   c.parsed = true;
   c.scenario = r.scenario;
-  const CaseResult res = run_case(c, model());
+  const CaseResult res = run_case(c, model(), model_path());
   ASSERT_TRUE(res.ran);
   EXPECT_TRUE(res.pass);
   EXPECT_TRUE(res.failed_checks.empty());
@@ -141,13 +146,13 @@ TEST(CampaignEndToEnd, UnreachableTargetsAreCountedAsRefusedUpFront) {
   o.count = kEdgeKindCount;
   o.families = FamilySelection::kEdge;
   const auto cases = generate_campaign(o);
-  const CaseResult inside = run_case(cases[static_cast<int>(EdgeKind::kInsideTable)], model());
+  const CaseResult inside = run_case(cases[static_cast<int>(EdgeKind::kInsideTable)], model(), model_path());
   EXPECT_TRUE(inside.rejected);
   EXPECT_FALSE(inside.ran);
   EXPECT_NE(inside.rejection.find("inside table"), std::string::npos) << inside.rejection;
   EXPECT_TRUE(inside.refused_up_front);
   EXPECT_TRUE(inside.as_expected());
-  const CaseResult high = run_case(cases[static_cast<int>(EdgeKind::kThreeMetresHigh)], model());
+  const CaseResult high = run_case(cases[static_cast<int>(EdgeKind::kThreeMetresHigh)], model(), model_path());
   ASSERT_TRUE(high.ran);
   EXPECT_FALSE(high.pass);
   EXPECT_EQ(high.refusals, 1);
@@ -171,7 +176,7 @@ TEST(CampaignEndToEnd, AnObjectTakenFromTheHandIsPickedAgainWhereItIsAndStillPla
   ASSERT_TRUE(r.ok) << r.error;
   c.parsed = true;
   c.scenario = r.scenario;
-  const CaseResult res = run_case(c, model());
+  const CaseResult res = run_case(c, model(), model_path());
   ASSERT_TRUE(res.ran);
   std::string failed;
   for (const std::string& f : res.failed_checks) failed += f + "; ";

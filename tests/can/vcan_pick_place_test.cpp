@@ -15,7 +15,7 @@
 
 #include "wbl/gateway/can_hal.hpp"
 #include "wbl/gateway/emulator.hpp"
-#include "wbl/sim/run/model_data.hpp"
+#include "wbl/sim/run/model_files.hpp"
 #include "wbl/sim/run/report.hpp"
 #include "wbl/sim/run/runner.hpp"
 #include "wbl/robot/robot_run.hpp"
@@ -38,13 +38,14 @@ TEST(VcanPickAndPlace, FullRunOverVcanReachesTheSameTargetsAsTheInProcessRun) {
   const auto sr = wbl::sim::load_scenario(WBL_SOURCE_DIR "/host/data/scenarios/reactive_pick_and_place.scn");
   ASSERT_TRUE(sr.ok) << sr.error;
   const wbl::sim::Scenario& scn = sr.scenario;
-  auto model = std::make_unique<wbl::sim::run::ModelData>();
+  auto model = std::make_unique<wbl::model::ModelImage>();
+  const std::string model_path = wbl::sim::run::default_model_path();
   std::string err;
-  ASSERT_TRUE(wbl::sim::run::load_model(wbl::sim::run::default_model_path(), *model, &err)) << err;
+  ASSERT_TRUE(wbl::sim::run::load_model_file(model_path, *model, &err)) << err;
 
   // In-process reference.
   auto ref = std::make_unique<wbl::sim::run::Runner>();
-  ASSERT_TRUE(ref->setup(scn, *model, wbl::sim::run::RunOptions{}, &err)) << err;
+  ASSERT_TRUE(ref->setup(scn, *model, model_path, wbl::sim::run::RunOptions{}, &err)) << err;
   ref->run();
   const wbl::sim::run::Summary s_ref = wbl::sim::run::summarize(*ref);
 
@@ -62,7 +63,7 @@ TEST(VcanPickAndPlace, FullRunOverVcanReachesTheSameTargetsAsTheInProcessRun) {
   wbl::robot::RobotRunOptions opt;
   opt.iface = iface;
   opt.lockstep = true;
-  const bool set = run->setup(scn, *model, opt, &err);
+  const bool set = run->setup(scn, *model, model_path, opt, &err);
   if (set) (void)run->run();
   stop = 1;
   gateway.join();

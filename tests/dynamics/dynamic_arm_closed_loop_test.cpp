@@ -14,11 +14,16 @@
 namespace wbl::sim::run {
 namespace {
 
-const ModelData& model() {
-  static std::unique_ptr<ModelData> m = [] {
-    auto p = std::make_unique<ModelData>();
+const std::string& model_path() {
+  static const std::string path = default_model_path();
+  return path;
+}
+
+const model::ModelImage& model() {
+  static std::unique_ptr<model::ModelImage> m = [] {
+    auto p = std::make_unique<model::ModelImage>();
     std::string err;
-    const bool loaded = load_model(default_model_path(), *p, &err);
+    const bool loaded = load_model_file(model_path(), *p, &err);
     EXPECT_TRUE(loaded) << err;
     return p;
   }();
@@ -41,7 +46,7 @@ struct Result {
 Result run(const Scenario& sc) {
   Runner r;
   std::string err;
-  EXPECT_TRUE(r.setup(sc, model(), RunOptions{}, &err)) << err;
+  EXPECT_TRUE(r.setup(sc, model(), model_path(), RunOptions{}, &err)) << err;
   r.run();
   Result out;
   out.summary = summarize(r);

@@ -30,12 +30,13 @@ sim::Scenario scenario(const char* name) {
 
 TEST(RobotRun, LockStepOverTheGatewayProtocolReachesTheSameTargetsAndGraspsAtTheSameTimeAsTheSimulatorRun) {
   const sim::Scenario sc = scenario("reactive_pick_and_place");
-  auto model = std::make_unique<sim::run::ModelData>();
+  auto model = std::make_unique<model::ModelImage>();
+  const std::string model_path = sim::run::default_model_path();
   std::string err;
-  ASSERT_TRUE(sim::run::load_model(sim::run::default_model_path(), *model, &err)) << err;
+  ASSERT_TRUE(sim::run::load_model_file(model_path, *model, &err)) << err;
 
   auto ref = std::make_unique<sim::run::Runner>();
-  ASSERT_TRUE(ref->setup(sc, *model, sim::run::RunOptions{}, &err)) << err;
+  ASSERT_TRUE(ref->setup(sc, *model, model_path, sim::run::RunOptions{}, &err)) << err;
   ref->run();
   const sim::run::Summary s_ref = sim::run::summarize(*ref);
 
@@ -51,7 +52,7 @@ TEST(RobotRun, LockStepOverTheGatewayProtocolReachesTheSameTargetsAndGraspsAtThe
   opt.iface = "memory";
   opt.lockstep = true;
   opt.transport = &link;
-  ASSERT_TRUE(run->setup(sc, *model, opt, &err)) << err;
+  ASSERT_TRUE(run->setup(sc, *model, model_path, opt, &err)) << err;
   const rt::RunExit exit = run->run();
   EXPECT_EQ(exit, rt::RunExit::kMaxTicks);
   while (emu->lockstep_cycle(0)) {
@@ -98,9 +99,10 @@ class ShippedOverTheGateway : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ShippedOverTheGateway, GenuineClosedLoopRaisesNoPlausibilityFaultAtEitherEnd) {
   const sim::Scenario sc = scenario(GetParam());
-  auto model = std::make_unique<sim::run::ModelData>();
+  auto model = std::make_unique<model::ModelImage>();
+  const std::string model_path = sim::run::default_model_path();
   std::string err;
-  ASSERT_TRUE(sim::run::load_model(sim::run::default_model_path(), *model, &err)) << err;
+  ASSERT_TRUE(sim::run::load_model_file(model_path, *model, &err)) << err;
   auto bus = std::make_unique<sc::MemoryBus>();
   auto emu = std::make_unique<gateway::Emulator>(bus->endpoint(0));
   auto ecfg = std::make_unique<gateway::EmulatorConfig>();
@@ -114,7 +116,7 @@ TEST_P(ShippedOverTheGateway, GenuineClosedLoopRaisesNoPlausibilityFaultAtEither
   opt.lockstep = true;
   opt.transport = &link;
   opt.keep_log = false;
-  ASSERT_TRUE(run->setup(sc, *model, opt, &err)) << err;
+  ASSERT_TRUE(run->setup(sc, *model, model_path, opt, &err)) << err;
   (void)run->run();
   const gateway::EmulatorSummary plant = emu->summary();
   const auto& ls = run->client().monitor().stats();

@@ -65,13 +65,14 @@ struct Checker final : rt::TickObserver {
 TEST(TickReplay, TheRobotsTickOnAFakeHalReproducesTheSimulatorsReferenceAndCommandsTickForTick) {
   const auto sr = sim::load_scenario(std::string(WBL_SOURCE_DIR) + "/host/data/scenarios/reactive_pick_and_place.scn");
   ASSERT_TRUE(sr.ok) << sr.error;
-  auto model = std::make_unique<sim::run::ModelData>();
+  auto model = std::make_unique<model::ModelImage>();
+  const std::string model_path = sim::run::default_model_path();
   std::string err;
-  ASSERT_TRUE(sim::run::load_model(sim::run::default_model_path(), *model, &err)) << err;
+  ASSERT_TRUE(sim::run::load_model_file(model_path, *model, &err)) << err;
   auto runner = std::make_unique<sim::run::Runner>();
   sim::run::RunOptions ro;
   ro.keep_log = false;
-  ASSERT_TRUE(runner->setup(sr.scenario, *model, ro, &err)) << err;
+  ASSERT_TRUE(runner->setup(sr.scenario, *model, model_path, ro, &err)) << err;
   std::vector<Recorded> rec;
   rec.reserve(runner->tick_count());
   // The start state the runner's skill was started with (the simulator before its first step).
@@ -88,11 +89,11 @@ TEST(TickReplay, TheRobotsTickOnAFakeHalReproducesTheSimulatorsReferenceAndComma
 
   // The robot side: a second skill from the same model and configuration, started at the same state.
   sim::run::RunSkill rs;
-  ASSERT_TRUE(sim::run::make_run_skill(sr.scenario, *model, rs, &err)) << err;
+  ASSERT_TRUE(sim::run::make_run_skill(sr.scenario, model_path, rs, &err)) << err;
   auto tkmp = std::make_unique<kmp::Tkmp>();
   auto mkmp = std::make_unique<kmp::Mkmp>();
   auto sk = std::make_unique<skill::Skill>();
-  ASSERT_EQ(sk->init(rs.config, model->image, *tkmp, *mkmp), Status::kOk);
+  ASSERT_EQ(sk->init(rs.config, *model, *tkmp, *mkmp), Status::kOk);
   ASSERT_EQ(sk->start(start), Status::kOk);
   ReplayHal hal;
   hal.rec = &rec;

@@ -29,14 +29,14 @@ TEST(ShippedScenarios, EveryTickIsAllocationFreeAndWithinTheHqpIterationBound) {
   for (const auto& f : files) {
     const wbl::sim::ScenarioResult sr = wbl::sim::load_scenario(f);
     ASSERT_TRUE(sr.ok) << sr.error;
-    auto model = std::make_unique<wbl::sim::run::ModelData>();
+    auto model = std::make_unique<wbl::model::ModelImage>();
     std::string err;
     const std::string mp = sr.scenario.model.empty() ? wbl::sim::run::default_model_path() : sr.scenario.model;
-    ASSERT_TRUE(wbl::sim::run::load_model(mp, *model, &err)) << err;
+    ASSERT_TRUE(wbl::sim::run::load_model_file(mp, *model, &err)) << err;
     auto runner = std::make_unique<wbl::sim::run::Runner>();
     wbl::sim::run::RunOptions opt;
     opt.keep_log = false;
-    ASSERT_TRUE(runner->setup(sr.scenario, *model, opt, &err)) << err;
+    ASSERT_TRUE(runner->setup(sr.scenario, *model, mp, opt, &err)) << err;
     std::uint64_t heap = 0, heap_update_ticks = 0, eigen = 0, updates = 0;
     std::size_t first_bad = 0;
     while (!runner->done()) {

@@ -18,11 +18,16 @@
 namespace wbl::sim::run {
 namespace {
 
-const ModelData& model() {
-  static std::unique_ptr<ModelData> m = [] {
-    auto p = std::make_unique<ModelData>();
+const std::string& model_path() {
+  static const std::string path = default_model_path();
+  return path;
+}
+
+const model::ModelImage& model() {
+  static std::unique_ptr<model::ModelImage> m = [] {
+    auto p = std::make_unique<model::ModelImage>();
     std::string err;
-    const bool loaded = load_model(default_model_path(), *p, &err);
+    const bool loaded = load_model_file(model_path(), *p, &err);
     EXPECT_TRUE(loaded) << err;
     return p;
   }();
@@ -47,7 +52,7 @@ const Done& run(const std::string& name) {
   Done d;
   d.runner = std::make_unique<Runner>();
   std::string err;
-  const bool set = d.runner->setup(scenario(name), model(), RunOptions{}, &err);
+  const bool set = d.runner->setup(scenario(name), model(), model_path(), RunOptions{}, &err);
   EXPECT_TRUE(set) << err;
   if (set) d.runner->run();
   d.summary = summarize(*d.runner);
@@ -167,7 +172,7 @@ TEST(Determinism, TwoRunsOfTheReactivePickAndPlaceGiveIdenticalLogs) {
   RunOptions opt;
   opt.keep_log = false;  // hash only
   std::string err;
-  ASSERT_TRUE(again.setup(scenario("reactive_pick_and_place"), model(), opt, &err)) << err;
+  ASSERT_TRUE(again.setup(scenario("reactive_pick_and_place"), model(), model_path(), opt, &err)) << err;
   again.run();
   std::printf("hash run 1 %s, run 2 %s (%zu ticks)\n", first.runner->hash().hex().c_str(), again.hash().hex().c_str(),
               again.tick_index());

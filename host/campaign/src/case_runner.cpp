@@ -68,7 +68,7 @@ void take_summary(const CampaignCase& c, const sim::run::Summary& s, const sim::
 
 }  // namespace
 
-CaseResult run_case(const CampaignCase& c, const sim::run::ModelData& model) {
+CaseResult run_case(const CampaignCase& c, const model::ModelImage& model, const std::string& model_path) {
   const auto wall0 = std::chrono::steady_clock::now();
   CaseResult r;
   r.index = c.index;
@@ -85,7 +85,7 @@ CaseResult run_case(const CampaignCase& c, const sim::run::ModelData& model) {
     sim::run::RunOptions options{};
     options.keep_log = true;  // the report's checks read the whole log
     std::string error;
-    if (!runner->setup(c.scenario, model, options, &error)) {
+    if (!runner->setup(c.scenario, model, model_path, options, &error)) {
       r.rejected = true;
       r.rejection = error;
     } else {
@@ -98,15 +98,15 @@ CaseResult run_case(const CampaignCase& c, const sim::run::ModelData& model) {
   return r;
 }
 
-std::vector<CaseResult> run_cases(const std::vector<CampaignCase>& cases, const sim::run::ModelData& model, int jobs,
-                                  CaseDone on_done, void* user) {
+std::vector<CaseResult> run_cases(const std::vector<CampaignCase>& cases, const model::ModelImage& model,
+                                  const std::string& model_path, int jobs, CaseDone on_done, void* user) {
   std::vector<CaseResult> results(cases.size());
   std::atomic<std::size_t> next{0};
   std::mutex report_mutex;
   int done = 0;
   auto worker = [&] {
     for (std::size_t i = next++; i < cases.size(); i = next++) {
-      results[i] = run_case(cases[i], model);
+      results[i] = run_case(cases[i], model, model_path);
       const std::lock_guard<std::mutex> lock(report_mutex);
       ++done;
       if (on_done != nullptr) on_done(results[i], done, static_cast<int>(cases.size()), user);

@@ -31,7 +31,7 @@ struct TargetPort final : hal::TargetInput {
 
 struct RobotRun::Impl {
   sim::Scenario scenario{};
-  const sim::run::ModelData* model = nullptr;
+  std::string model_path;
   RobotRunOptions options{};
   sim::run::RunSkill run_skill{};
   // The skill and its storage (the KMPs are ~25 MB: heap at setup, never in the loop).
@@ -69,30 +69,30 @@ RobotRun::~RobotRun() {
   }
 }
 
-bool RobotRun::setup(const sim::Scenario& scenario, const sim::run::ModelData& model, const RobotRunOptions& options,
-                     std::string* error) {
+bool RobotRun::setup(const sim::Scenario& scenario, const model::ModelImage& model, const std::string& model_path,
+                     const RobotRunOptions& options, std::string* error) {
   auto fail = [&](const std::string& what) {
     if (error) *error = what;
     return false;
   };
   Impl& m = *impl_;
   m.scenario = scenario;
-  m.model = &model;
+  m.model_path = model_path;
   m.options = options;
   // 1. The skill, before the link (its KMP build may take long on a loaded machine).
-  if (!sim::run::make_run_skill(m.scenario, model, m.run_skill, error)) return false;
+  if (!sim::run::make_run_skill(m.scenario, model_path, m.run_skill, error)) return false;
   m.tkmp = std::make_unique<kmp::Tkmp>();
   m.mkmp = std::make_unique<kmp::Mkmp>();
   m.skill = std::make_unique<skill::Skill>();
   skill::InitError ie;
-  if (const Status st = m.skill->init(m.run_skill.config, model.image, *m.tkmp, *m.mkmp, &ie); !ok(st)) {
-    std::string msg = sim::run::describe(ie, model.path, &m.scenario);
+  if (const Status st = m.skill->init(m.run_skill.config, model, *m.tkmp, *m.mkmp, &ie); !ok(st)) {
+    std::string msg = sim::run::describe(ie, model_path, &m.scenario);
     return fail(msg);
   }
   if (options.async_update) {
     m.tkmp_b = std::make_unique<kmp::Tkmp>();
     m.async = std::make_unique<rt::AsyncReactiveReference>();
-    if (!ok(m.tkmp_b->init(m.tkmp->config(), model.image.tkmp)) ||
+    if (!ok(m.tkmp_b->init(m.tkmp->config(), model.tkmp)) ||
         !ok(m.async->init(kmp::ReactiveReference::Config{}, *m.tkmp, *m.tkmp_b, *m.mkmp))) {
       return fail("asynchronous reference: T-KMP init failed");
     }
@@ -170,7 +170,7 @@ sim::run::RunRecord RobotRun::record() const {
   const Impl& m = *impl_;
   sim::run::RunRecord r;
   r.scenario = &m.scenario;
-  r.model_path = m.model->path;
+  r.model_path = m.model_path;
   r.skill_file = m.run_skill.file;
   r.world = "CAN " + m.options.iface + (m.options.lockstep ? " (lock-step)" : " (real time)");
   r.config = m.run_skill.config;

@@ -22,11 +22,11 @@ class ScenarioSource final : public TickSource {
     std::string mp = !model_path.empty() ? model_path
                      : !scenario_.model.empty() ? scenario_.model
                                                 : sim::run::default_model_path();
-    model_ = std::make_unique<sim::run::ModelData>();
-    if (!sim::run::load_model(mp, *model_, error)) return false;
+    auto model = std::make_unique<model::ModelImage>();  // read only by the runner's setup
+    if (!sim::run::load_model_file(mp, *model, error)) return false;
     sim::run::RunOptions opt;
     opt.keep_log = false;  // hash only: the loop under test, not the logger
-    return runner_.setup(scenario_, *model_, opt, error);
+    return runner_.setup(scenario_, *model, mp, opt, error);
   }
   std::string name() const override { return scenario_.name; }
   std::size_t tick_count() const override { return runner_.tick_count(); }
@@ -40,7 +40,6 @@ class ScenarioSource final : public TickSource {
 
  private:
   sim::Scenario scenario_{};
-  std::unique_ptr<sim::run::ModelData> model_;
   sim::run::Runner runner_;
 };
 

@@ -13,12 +13,14 @@ hal::TimeUs to_us(double t) { return static_cast<hal::TimeUs>(std::llround(t * 1
 
 }  // namespace
 
-bool make_run_skill(const Scenario& scenario, const ModelData& model, RunSkill& out, std::string* error) {
-  skill::SkillConfig base = model.skill;
-  out.file = model.skill_path.empty() ? "built-in defaults" : model.skill_path;
+bool make_run_skill(const Scenario& scenario, const std::string& model_path, RunSkill& out, std::string* error) {
+  skill::SkillConfig base{};
   if (!scenario.skill.empty()) {
     if (!load_skill(scenario.skill, base, error)) return false;
     out.file = scenario.skill;
+  } else {
+    if (!load_model_skill(model_path, base, &out.file, error)) return false;
+    if (out.file.empty()) out.file = "built-in defaults";
   }
   out.config = base;
   if (!apply_overrides(scenario, out.config, error)) return false;
@@ -30,14 +32,15 @@ bool make_run_skill(const Scenario& scenario, const ModelData& model, RunSkill& 
 Runner::Runner() = default;
 Runner::~Runner() = default;
 
-bool Runner::setup(const Scenario& scenario, const ModelData& model, const RunOptions& options, std::string* error) {
+bool Runner::setup(const Scenario& scenario, const model::ModelImage& model, const std::string& model_path,
+                   const RunOptions& options, std::string* error) {
   auto fail = [&](const std::string& what) {
     if (error) *error = what;
     return false;
   };
   scenario_ = scenario;
   options_ = options;
-  model_ = &model;
+  model_path_ = model_path;
   tick_ = 0;
   next_move_ = 0;
   last_object_sequence_ = 0;
@@ -47,7 +50,7 @@ bool Runner::setup(const Scenario& scenario, const ModelData& model, const RunOp
   events_.clear();
 
   RunSkill rs;
-  if (!make_run_skill(scenario, model, rs, error)) return false;
+  if (!make_run_skill(scenario, model_path, rs, error)) return false;
   skill_config_ = rs.config;
   overrides_ = rs.overrides;
   skill_file_ = rs.file;
@@ -75,8 +78,8 @@ bool Runner::setup(const Scenario& scenario, const ModelData& model, const RunOp
   if (!mkmp_) mkmp_ = std::make_unique<kmp::Mkmp>();
   if (!skill_) skill_ = std::make_unique<skill::Skill>();
   skill::InitError ie;
-  if (const Status st = skill_->init(skill_config_, model.image, *tkmp_, *mkmp_, &ie); !ok(st)) {
-    std::string msg = describe(ie, model.path, &scenario);
+  if (const Status st = skill_->init(skill_config_, model, *tkmp_, *mkmp_, &ie); !ok(st)) {
+    std::string msg = describe(ie, model_path, &scenario);
     return fail(msg);
   }
   skill::SkillInput in{};
@@ -158,7 +161,7 @@ RunEvent run_event(double t, const skill::SkillOutput& out, double nominal_rate)
 RunRecord Runner::record() const {
   RunRecord r;
   r.scenario = &scenario_;
-  r.model_path = model_->path;
+  r.model_path = model_path_;
   r.skill_file = skill_file_;
   r.world = "simulation";
   r.config = skill_config_;

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "wbl/campaign/campaign_case.hpp"
-#include "wbl/sim/run/model_data.hpp"
+#include "wbl/model/model.hpp"
 
 namespace wbl::campaign {
 
@@ -53,8 +53,9 @@ struct CaseResult {
   }
 };
 
-/// One case (thread-safe: its own runner; the model is only read).
-[[nodiscard]] CaseResult run_case(const CampaignCase& c, const sim::run::ModelData& model);
+/// One case (thread-safe: its own runner; the model is only read) with `model`, parsed from the file `model_path`
+/// (its skill file is the one beside that file).
+[[nodiscard]] CaseResult run_case(const CampaignCase& c, const model::ModelImage& model, const std::string& model_path);
 
 /// Every case on `jobs` threads (at least 1); results in case order, whatever the number of threads. `on_done` (if
 /// given) is called once per finished case, from the worker threads, one call at a time.
@@ -64,7 +65,8 @@ struct CaseResult {
 /// them (campaign_end_to_end_test compares the log hashes of 1 and 3 threads), but a thread sanitizer reports them.
 using CaseDone = void (*)(const CaseResult& result, int done, int total, void* user);
 [[nodiscard]] std::vector<CaseResult> run_cases(const std::vector<CampaignCase>& cases,
-                                                const sim::run::ModelData& model, int jobs,
+                                                const model::ModelImage& model, const std::string& model_path,
+                                                int jobs,
                                                 CaseDone on_done = nullptr, void* user = nullptr);
 
 }  // namespace wbl::campaign

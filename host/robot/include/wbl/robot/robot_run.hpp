@@ -20,7 +20,7 @@
 #include "wbl/hal/socketcan/gateway_client.hpp"
 #include "wbl/rt/control_tick.hpp"
 #include "wbl/rt/loop_runner.hpp"
-#include "wbl/sim/run/model_data.hpp"
+#include "wbl/model/model.hpp"
 #include "wbl/sim/run/run_record.hpp"
 #include "wbl/sim/run/tick_log.hpp"
 #include "wbl/sim/scenario.hpp"
@@ -44,9 +44,10 @@ class RobotRun final : public rt::TickObserver {
   RobotRun(const RobotRun&) = delete;
   RobotRun& operator=(const RobotRun&) = delete;
 
-  /// Steps 1-3 of the file comment. false + *error naming what failed (file/field, link, state).
-  [[nodiscard]] bool setup(const sim::Scenario& scenario, const sim::run::ModelData& model,
-                           const RobotRunOptions& options, std::string* error);
+  /// Steps 1-3 of the file comment, with `model` parsed from the file `model_path` (its skill file is the one
+  /// beside that file; `model` is read only here). false + *error naming what failed (file/field, link, state).
+  [[nodiscard]] bool setup(const sim::Scenario& scenario, const model::ModelImage& model,
+                           const std::string& model_path, const RobotRunOptions& options, std::string* error);
   /// Runs the loop for the scenario's duration (or until a stop request / the watchdog), then asks the gateway
   /// for a latched stop (base stopped, arm holding).
   rt::RunExit run();

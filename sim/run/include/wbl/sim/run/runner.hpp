@@ -12,7 +12,8 @@
 #include <vector>
 
 #include "wbl/kmp/kmp.hpp"
-#include "wbl/sim/run/model_data.hpp"
+#include "wbl/model/model.hpp"
+#include "wbl/sim/run/model_files.hpp"
 #include "wbl/sim/run/run_record.hpp"
 #include "wbl/sim/run/tick_log.hpp"
 #include "wbl/sim/scenario.hpp"
@@ -22,13 +23,15 @@
 namespace wbl::sim::run {
 
 /// The skill configuration a scenario runs with, the same in simulation and on the robot: the skill file
-/// (scenario.skill if given, else the model's), then the scenario's overrides, checked against the world.
+/// (scenario.skill if given, else the one beside the model file `model_path`, else the built-in defaults), then the
+/// scenario's overrides, checked against the world.
 struct RunSkill {
   skill::SkillConfig config{};
   std::vector<std::string> overrides;  ///< "key = value" of every field the scenario changed
   std::string file;                    ///< the skill file, or "built-in defaults"
 };
-[[nodiscard]] bool make_run_skill(const Scenario& scenario, const ModelData& model, RunSkill& out, std::string* error);
+[[nodiscard]] bool make_run_skill(const Scenario& scenario, const std::string& model_path, RunSkill& out,
+                                  std::string* error);
 
 struct RunOptions {
   bool keep_log = true;   ///< keep every row in memory (report, CSV); false = hash only (benchmarks)
@@ -43,10 +46,11 @@ class Runner {
   Runner& operator=(const Runner&) = delete;
 
   /// The skill configuration = the model's skill file (or scenario.skill) + the scenario's overrides; then the
-  /// simulator (its scene is the skill's obstacle map), the skill (O(n^3) KMP init) and its start at the measured
-  /// state. false + *error on any failure (file, line and field where there is one).
-  [[nodiscard]] bool setup(const Scenario& scenario, const ModelData& model, const RunOptions& options,
-                           std::string* error);
+  /// simulator (its scene is the skill's obstacle map), the skill (O(n^3) KMP init from `model`, parsed from the
+  /// file `model_path`; read only here) and its start at the measured state. false + *error on any failure (file,
+  /// line and field where there is one).
+  [[nodiscard]] bool setup(const Scenario& scenario, const model::ModelImage& model, const std::string& model_path,
+                           const RunOptions& options, std::string* error);
   [[nodiscard]] bool done() const noexcept { return tick_ >= n_ticks_; }
   /// One control tick + one physics step.
   void tick() noexcept;
@@ -64,7 +68,7 @@ class Runner {
   [[nodiscard]] const Scenario& scenario() const noexcept { return scenario_; }
   [[nodiscard]] const skill::Skill& skill() const noexcept { return *skill_; }
   [[nodiscard]] const control::Controller& controller() const noexcept { return skill_->controller(); }
-  [[nodiscard]] const ModelData& model() const noexcept { return *model_; }
+  [[nodiscard]] const std::string& model_path() const noexcept { return model_path_; }
   [[nodiscard]] const skill::SkillConfig& skill_config() const noexcept { return skill_config_; }
   /// The scenario's overrides of the skill file, as "key = value" (named in the run summary).
   [[nodiscard]] const std::vector<std::string>& overrides() const noexcept { return overrides_; }
@@ -80,7 +84,7 @@ class Runner {
 
   Scenario scenario_{};
   RunOptions options_{};
-  const ModelData* model_ = nullptr;
+  std::string model_path_;
   skill::SkillConfig skill_config_{};
   std::vector<std::string> overrides_;
   std::string skill_file_;

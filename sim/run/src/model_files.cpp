@@ -1,4 +1,4 @@
-#include "wbl/sim/run/model_data.hpp"
+#include "wbl/sim/run/model_files.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -17,13 +17,13 @@
 
 namespace wbl::sim::run {
 
-bool load_model(const std::string& path, ModelData& out, std::string* error) {
+bool load_model_file(const std::string& path, model::ModelImage& out, std::string* error) {
   // Regular files only, at most kMaxHostFileBytes: a directory, /dev/zero or a FIFO is refused, never read.
   std::vector<std::uint8_t> bytes;
   if (!io::read_file(path, model::format::kMaxHostFileBytes, bytes, error, "model file")) return false;
-  auto image = std::make_unique<model::ModelImage>();
   model::ModelError me;
-  const Status st = model::parse_model(bytes.data(), bytes.size(), *image, &me);
+  // parse_model leaves `out` untouched unless the whole file is valid.
+  const Status st = model::parse_model(bytes.data(), bytes.size(), out, &me);
   if (!ok(st)) {
     if (error) {
       std::string msg = path;
@@ -50,16 +50,18 @@ bool load_model(const std::string& path, ModelData& out, std::string* error) {
     }
     return false;
   }
-  out.image = *image;
-  out.path = path;
-  out.skill = skill::SkillConfig{};
-  out.skill_path.clear();
-  const std::string sp = skill_path_for(path);
+  return true;
+}
+
+bool load_model_skill(const std::string& model_path, skill::SkillConfig& out, std::string* skill_file,
+                      std::string* error) {
+  out = skill::SkillConfig{};
+  if (skill_file) skill_file->clear();
+  const std::string sp = skill_path_for(model_path);
   std::error_code ec;
-  if (std::filesystem::exists(sp, ec)) {
-    if (!load_skill(sp, out.skill, error)) return false;
-    out.skill_path = sp;
-  }
+  if (!std::filesystem::exists(sp, ec)) return true;
+  if (!load_skill(sp, out, error)) return false;
+  if (skill_file) *skill_file = sp;
   return true;
 }
 
