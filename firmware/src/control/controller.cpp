@@ -16,12 +16,6 @@ namespace {
 namespace panda = kinematics::panda;
 namespace mobile_base = kinematics::mobile_base;
 
-template <typename Derived>
-bool finite_positive(const Eigen::MatrixBase<Derived>& v) noexcept {
-  return v.allFinite() && (v.array() > 0.0).all();
-}
-
-bool finite_positive(double v) noexcept { return std::isfinite(v) && v > 0.0; }
 
 bool base_state_finite(const hal::BaseState& b) noexcept {
   return std::isfinite(b.x) && std::isfinite(b.y) && std::isfinite(b.yaw) && std::isfinite(b.vx) &&
@@ -43,6 +37,117 @@ bool reference_finite(const ReferenceSample& r) noexcept {
 bool reference_in_workspace(const ReferenceSample& r, const Workspace& w) noexcept {
   return contains_ee(w, r.ee_position) && contains_xy(w, r.base_pose.coeff(0), r.base_pose.coeff(1));
 }
+
+// ---- configuration checks -------------------------------------------------------------------------------------
+
+using Problem = ControllerConfigProblem;
+
+/// A scalar that must be finite and satisfy `in_range`.
+Problem range_problem(double v, bool in_range) noexcept {
+  if (!std::isfinite(v)) return Problem::kNonFinite;
+  return in_range ? Problem::kNone : Problem::kOutOfRange;
+}
+
+Problem positive_problem(double v) noexcept { return range_problem(v, v > 0.0); }
+
+/// Every coefficient finite and > 0.
+template <typename Derived>
+Problem positive_problem(const Eigen::MatrixBase<Derived>& v) noexcept {
+  if (!v.allFinite()) return Problem::kNonFinite;
+  return (v.array() > 0.0).all() ? Problem::kNone : Problem::kOutOfRange;
+}
+
+template <typename Derived>
+Problem finite_problem(const Eigen::MatrixBase<Derived>& v) noexcept {
+  return v.allFinite() ? Problem::kNone : Problem::kNonFinite;
+}
+
+Problem component_problem(Status s) noexcept { return ok(s) ? Problem::kNone : Problem::kRejected; }
+
+/// The collision rows the controller builds: `collision.mount` replaced by `mount`, base rows only.
+CollisionRowsConfig collision_config(const ControllerConfig& c) noexcept {
+  CollisionRowsConfig collision = c.collision;
+  collision.mount = c.mount;
+  collision.arm_points = false;  // only base rows become HQP limits (base_obstacle_box.hpp): build no others
+  return collision;
+}
+
+/// The first check `c` fails, in the order below, or kNone. Everything except the HQP settings, which only the
+/// solver checks (Controller::configure, last).
+ControllerConfigError first_config_error(const ControllerConfig& c) noexcept {
+  ControllerConfigError e{};
+  // Records the first failing check (problem != kNone) and says whether it failed.
+  auto fails = [&e](Problem problem, const char* field) noexcept {
+    if (problem == Problem::kNone) return false;
+    e = ControllerConfigError{problem, field};
+    return true;
+  };
+  if (fails(range_problem(c.dt, c.dt > 0.0 && c.dt <= 0.1), "dt")) return e;
+  if (fails(component_problem(kinematics::validate(c.mount)), "mount")) return e;
+  const bool tip_known = c.ee_tip == kinematics::Tip::kFlange || c.ee_tip == kinematics::Tip::kHandTcp;
+  if (fails(tip_known ? Problem::kNone : Problem::kUnknownValue, "ee_tip")) return e;
+  if (fails(positive_problem(c.clik_kp), "clik_kp")) return e;
+  if (fails(positive_problem(c.clik_kv), "clik_kv")) return e;
+  if (fails(range_problem(c.ee_velocity_filter_tau, c.ee_velocity_filter_tau >= 0.0), "ee_velocity_filter_tau")) {
+    return e;
+  }
+  if (fails(range_problem(c.clik_velocity_feedforward, c.clik_velocity_feedforward >= 0.0),
+            "clik_velocity_feedforward")) {
+    return e;
+  }
+  if (fails(finite_problem(c.ee_rotation), "ee_rotation")) return e;
+  const bool not_rotation =
+      (c.ee_rotation.transpose() * c.ee_rotation - Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-9 ||
+      c.ee_rotation.determinant() <= 0.0;
+  if (fails(not_rotation ? Problem::kNotARotation : Problem::kNone, "ee_rotation")) return e;
+  const JointLimits& l = c.limits;
+  if (fails(finite_problem(l.q_min), "limits.q_min") || fails(finite_problem(l.q_max), "limits.q_max") ||
+      fails(finite_problem(l.dq_min), "limits.dq_min") || fails(finite_problem(l.dq_max), "limits.dq_max") ||
+      fails(finite_problem(l.ddq_min), "limits.ddq_min") || fails(finite_problem(l.ddq_max), "limits.ddq_max")) {
+    return e;
+  }
+  // min <= max everywhere; zero velocity must be admissible (a stop must be commandable) and the accelerations must
+  // allow both speeding up and braking.
+  if (fails((l.q_min.array() > l.q_max.array()).any() ? Problem::kEmptyRange : Problem::kNone, "limits.q_min") ||
+      fails((l.dq_min.array() > 0.0).any() ? Problem::kOutOfRange : Problem::kNone, "limits.dq_min") ||
+      fails((l.dq_max.array() < 0.0).any() ? Problem::kOutOfRange : Problem::kNone, "limits.dq_max") ||
+      fails((l.dq_min.array() >= l.dq_max.array()).any() ? Problem::kEmptyRange : Problem::kNone, "limits.dq_min") ||
+      fails((l.ddq_min.array() >= 0.0).any() ? Problem::kOutOfRange : Problem::kNone, "limits.ddq_min") ||
+      fails((l.ddq_max.array() <= 0.0).any() ? Problem::kOutOfRange : Problem::kNone, "limits.ddq_max")) {
+    return e;
+  }
+  if (fails(range_problem(c.limit_margin, c.limit_margin >= 0.0 && c.limit_margin < 0.5), "limit_margin")) return e;
+  if (fails(finite_problem(c.q_posture), "q_posture")) return e;
+  const bool posture_inside =
+      !(c.q_posture.array() < l.q_min.array()).any() && !(c.q_posture.array() > l.q_max.array()).any();
+  if (fails(posture_inside ? Problem::kNone : Problem::kOutsideLimits, "q_posture")) return e;
+  if (fails(positive_problem(c.impedance_kp), "impedance_kp") ||
+      fails(positive_problem(c.impedance_kd), "impedance_kd") || fails(positive_problem(c.tau_max), "tau_max")) {
+    return e;
+  }
+  if (fails(component_problem(dynamics::validate(c.gravity)), "gravity")) return e;
+  if (fails(positive_problem(c.base_tracking_weight), "base_tracking_weight") ||
+      fails(positive_problem(c.posture_weight), "posture_weight")) {
+    return e;
+  }
+  const bool target_known =
+      c.level2_target == Level2Target::kBrakeAware || c.level2_target == Level2Target::kOneStep;
+  if (fails(target_known ? Problem::kNone : Problem::kUnknownValue, "level2_target")) return e;
+  if (fails(range_problem(c.level2_gain, c.level2_gain > 0.0 && c.level2_gain * c.dt <= 1.0), "level2_gain")) {
+    return e;
+  }
+  if (fails(component_problem(validate(c.workspace)), "workspace")) return e;
+  if (fails(component_problem(world::validate(c.obstacles)), "obstacles")) return e;
+  if (fails(component_problem(validate(collision_config(c))), "collision")) return e;
+  if (fails(positive_problem(c.resync_arm), "resync_arm") ||
+      fails(positive_problem(c.resync_base_pos), "resync_base_pos") ||
+      fails(positive_problem(c.resync_base_yaw), "resync_base_yaw")) {
+    return e;
+  }
+  return e;
+}
+
+// ---- tick helpers -----------------------------------------------------------------------------------------------
 
 ArmVec arm_vec(const hal::ArmArray& a) noexcept { return Eigen::Map<const ArmVec>(a.data()); }
 
@@ -88,59 +193,15 @@ ArmVec ControllerConfig::panda_tau_max() noexcept { return Eigen::Map<const ArmV
 
 // ---- configure / reset ---------------------------------------------------------------------------------------------
 
-Status Controller::configure(const ControllerConfig& c) noexcept {
-  if (!(std::isfinite(c.dt) && c.dt > 0.0 && c.dt <= 0.1)) return Status::kInvalidConfig;
-  if (!ok(kinematics::validate(c.mount))) return Status::kInvalidConfig;
-  if (c.ee_tip != kinematics::Tip::kFlange && c.ee_tip != kinematics::Tip::kHandTcp) return Status::kInvalidConfig;
-  if (!finite_positive(c.clik_kp) || !finite_positive(c.clik_kv)) return Status::kInvalidConfig;
-  if (!(std::isfinite(c.ee_velocity_filter_tau) && c.ee_velocity_filter_tau >= 0.0)) return Status::kInvalidConfig;
-  if (!(std::isfinite(c.clik_velocity_feedforward) && c.clik_velocity_feedforward >= 0.0)) return Status::kInvalidConfig;
-  if (!c.ee_rotation.allFinite() ||
-      (c.ee_rotation.transpose() * c.ee_rotation - Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-9 ||
-      c.ee_rotation.determinant() <= 0.0) {
-    return Status::kInvalidConfig;
-  }
-  const JointLimits& l = c.limits;
-  if (!l.q_min.allFinite() || !l.q_max.allFinite() || !l.dq_min.allFinite() || !l.dq_max.allFinite() ||
-      !l.ddq_min.allFinite() || !l.ddq_max.allFinite()) {
-    return Status::kInvalidConfig;
-  }
-  // min <= max everywhere; zero velocity must be admissible (a stop must be commandable) and the accelerations must
-  // allow both speeding up and braking.
-  if ((l.q_min.array() > l.q_max.array()).any()) return Status::kInvalidConfig;
-  if ((l.dq_min.array() > 0.0).any() || (l.dq_max.array() < 0.0).any() ||
-      (l.dq_min.array() >= l.dq_max.array()).any()) {
-    return Status::kInvalidConfig;
-  }
-  if ((l.ddq_min.array() >= 0.0).any() || (l.ddq_max.array() <= 0.0).any()) return Status::kInvalidConfig;
-  if (!(std::isfinite(c.limit_margin) && c.limit_margin >= 0.0 && c.limit_margin < 0.5)) return Status::kInvalidConfig;
-  if (!c.q_posture.allFinite() || (c.q_posture.array() < l.q_min.array()).any() ||
-      (c.q_posture.array() > l.q_max.array()).any()) {
-    return Status::kInvalidConfig;
-  }
-  if (!finite_positive(c.impedance_kp) || !finite_positive(c.impedance_kd) || !finite_positive(c.tau_max)) {
-    return Status::kInvalidConfig;
-  }
-  if (!ok(dynamics::validate(c.gravity))) return Status::kInvalidConfig;
-  if (!finite_positive(c.base_tracking_weight) || !finite_positive(c.posture_weight)) return Status::kInvalidConfig;
-  if (c.level2_target != Level2Target::kBrakeAware && c.level2_target != Level2Target::kOneStep) {
-    return Status::kInvalidConfig;
-  }
-  if (!(finite_positive(c.level2_gain) && c.level2_gain * c.dt <= 1.0)) return Status::kInvalidConfig;
-  if (!ok(validate(c.workspace))) return Status::kInvalidConfig;
-  if (!ok(world::validate(c.obstacles))) return Status::kInvalidConfig;
-  CollisionRowsConfig collision = c.collision;
-  collision.mount = c.mount;
-  collision.arm_points = false;  // only base rows become HQP limits (base_obstacle_box.hpp): build no others
-  if (!ok(validate(collision))) return Status::kInvalidConfig;
-  if (!finite_positive(c.resync_arm) || !finite_positive(c.resync_base_pos) || !finite_positive(c.resync_base_yaw)) {
-    return Status::kInvalidConfig;
-  }
+Status Controller::configure(const ControllerConfig& c, ControllerConfigError* error) noexcept {
+  ControllerConfigError e = first_config_error(c);
   // Last: the solver keeps its previous settings on failure, and everything else has passed.
-  if (!ok(solver_.configure(c.hqp))) return Status::kInvalidConfig;
+  if (e.problem == Problem::kNone && !ok(solver_.configure(c.hqp))) e = ControllerConfigError{Problem::kRejected, "hqp"};
+  if (error != nullptr) *error = e;
+  if (e.problem != Problem::kNone) return Status::kInvalidConfig;
 
   config_ = c;
-  (void)collision_.configure(collision);  // validated above
+  (void)collision_.configure(collision_config(c));  // validated above
   // The box's velocity and acceleration limits with the margin, once here rather than every tick.
   const double keep = 1.0 - c.limit_margin;
   box_limits_ = c.limits;
@@ -224,21 +285,69 @@ void Controller::write_safe_command(const ControllerInput& in, bool arm_q_usable
 
 // ---- step -------------------------------------------------------------------------------------------------------
 
+/// One tick's measured state, the kinematics at it and the level-1 task (steps 1-3 of the file comment).
+struct Controller::Tick {
+  ArmVec q_arm;                  ///< measured q_a [rad]
+  ArmVec dq_arm;                 ///< measured arm joint rates [rad/s]
+  JointVec q;                    ///< measured q [m, m, rad | rad]
+  JointVec dq;                   ///< measured rates (base twist -> world-frame rates) [m/s, m/s, rad/s | rad/s]
+  kinematics::Pose ee;           ///< EE pose at q (frame W)
+  WholeBodyJacobian jac;         ///< 6x10 EE Jacobian at q (frame W)
+  kinematics::ArmFrames frames;  ///< the arm's frames at q, reused for the gravity torques at the same q_a
+  TaskVec error;                 ///< [x_d - x_a (m); rotation vector of R_d R_a^T (rad)]
+  TaskVec v1;                    ///< level-1 target v1 (eq. 5 plus the feed-forward)
+};
+
 Status Controller::step(const ControllerInput& in, ControllerOutput& out) noexcept {
+  const std::uint32_t asserts_before = eigen_assert_count();
   out.status = step_impl(in, out);
+  out.faults.eigen_assert = eigen_assert_count() != asserts_before;
   return out.status;
 }
 
 Status Controller::step_impl(const ControllerInput& in, ControllerOutput& out) noexcept {
-  const std::uint32_t asserts_before = eigen_assert_count();
   out.faults = ControllerFaults{};
   out.hqp_outcome = hqp::Outcome::kInvalidInput;
   out.hqp_flags = hqp::Flags{};
   out.hqp_iterations = 0;
+  ControllerFaults& f = out.faults;
 
+  // 1. Input checks: not ready, or a bad state or reference -> safe command.
+  const bool arm_q_usable = check_input(in, f);
+  if (f.safe_stop()) {
+    write_safe_command(in, arm_q_usable, out);
+    return f.not_ready ? Status::kNotInitialized : Status::kInvalidArgument;
+  }
+  Tick t;
+  measure(in, t);
+  keep_q_star_consistent(in, t, f);
+  // 2. FK + Jacobian at the measured q.
+  compute_kinematics(t);
+  // 3.-4. Level 1 (the EE, eq. 5) and level 2 (base + arm posture).
+  set_level1(in, t);
+  set_level2(in);
+  // 5. One box per joint; the base's tightened by the obstacle dampers.
+  set_joint_box(f);
+  add_base_obstacle_limits(in, t, out);
+  // 6. HQP -> dq* (a failed solve is a safe stop), then q* += dq* dt.
+  if (const Status solve_status = solve_hqp(out); !ok(solve_status)) {
+    write_safe_command(in, true, out);
+    return solve_status;
+  }
+  integrate();
+  // 7. Eq. 8 torques and the base twist; the diagnostics.
+  out.mode = Mode::kTracking;
+  out.dq = dq_star_;
+  out.q = q_star_;
+  write_arm_command(in, t, out);
+  write_base_command(in, out);
+  write_diagnostics(t, out);
+  return Status::kOk;
+}
+
+bool Controller::check_input(const ControllerInput& in, ControllerFaults& f) noexcept {
   const bool arm_finite = arm_state_finite(in.arm);
   const bool base_finite = base_state_finite(in.base);
-  ControllerFaults& f = out.faults;
   f.not_ready = !ready();
   f.state_invalid = in.base.valid == 0 || in.arm.valid == 0;
   f.state_non_finite = !arm_finite || !base_finite;
@@ -251,24 +360,19 @@ Status Controller::step_impl(const ControllerInput& in, ControllerOutput& out) n
     last_good_arm_q_ = arm_vec(in.arm.q);
     have_good_arm_q_ = true;
   }
-  if (f.safe_stop()) {
-    write_safe_command(in, arm_q_usable, out);
-    f.eigen_assert = eigen_assert_count() != asserts_before;
-    return f.not_ready ? Status::kNotInitialized : Status::kInvalidArgument;
-  }
+  return arm_q_usable;
+}
 
-  const ControllerConfig& c = config_;
-  const double dt = c.dt;
-  const ArmVec q_arm = arm_vec(in.arm.q);
-  const ArmVec dq_arm = arm_vec(in.arm.dq);
-
+void Controller::measure(const ControllerInput& in, Tick& t) const noexcept {
+  t.q_arm = arm_vec(in.arm.q);
+  t.dq_arm = arm_vec(in.arm.dq);
   // Measured state: q, dq (base twist -> world-frame rates).
-  JointVec q_meas;
-  q_meas << in.base.x, in.base.y, in.base.yaw, q_arm;
-  JointVec dq_meas;
-  dq_meas << kinematics::base_rates_from_twist(in.base.yaw, BaseVec(in.base.vx, in.base.vy, in.base.wz)), dq_arm;
+  t.q << in.base.x, in.base.y, in.base.yaw, t.q_arm;
+  t.dq << kinematics::base_rates_from_twist(in.base.yaw, BaseVec(in.base.vx, in.base.vy, in.base.wz)), t.dq_arm;
+}
 
-  // q* consistency with the measured state.
+void Controller::keep_q_star_consistent(const ControllerInput& in, const Tick& t, ControllerFaults& f) noexcept {
+  const ControllerConfig& c = config_;
   if (resync_pending_) {
     resynchronize(in.base, in.arm);
     dq_star_.setZero();
@@ -277,70 +381,55 @@ Status Controller::step_impl(const ControllerInput& in, ControllerOutput& out) n
     solver_.reset_warm_start();
     resync_pending_ = false;
     f.resynchronized = true;
-  } else {
-    const double arm_div = (q_star_.tail<kArmDof>() - q_arm).cwiseAbs().maxCoeff();
-    const double pos_div = std::hypot(q_star_.coeff(0) - in.base.x, q_star_.coeff(1) - in.base.y);
-    const double yaw_div = std::fabs(wrap_angle(q_star_.coeff(2) - in.base.yaw));
-    if (arm_div > c.resync_arm || pos_div > c.resync_base_pos || yaw_div > c.resync_base_yaw) {
-      // The robot is not where q* says (pushed, blocked, odometry jump): restart q* and dq* from what it actually
-      // does, so the acceleration box is relative to the real motion (a blocked base is not "still at full speed").
-      resynchronize(in.base, in.arm);
-      dq_star_ = dq_meas.cwiseMax(c.limits.dq_min).cwiseMin(c.limits.dq_max);
-      f.resynchronized = true;
-    }
+    return;
   }
+  const double arm_div = (q_star_.tail<kArmDof>() - t.q_arm).cwiseAbs().maxCoeff();
+  const double pos_div = std::hypot(q_star_.coeff(0) - in.base.x, q_star_.coeff(1) - in.base.y);
+  const double yaw_div = std::fabs(wrap_angle(q_star_.coeff(2) - in.base.yaw));
+  if (arm_div > c.resync_arm || pos_div > c.resync_base_pos || yaw_div > c.resync_base_yaw) {
+    // The robot is not where q* says (pushed, blocked, odometry jump): restart q* and dq* from what it actually
+    // does, so the acceleration box is relative to the real motion (a blocked base is not "still at full speed").
+    resynchronize(in.base, in.arm);
+    dq_star_ = t.dq.cwiseMax(c.limits.dq_min).cwiseMin(c.limits.dq_max);
+    f.resynchronized = true;
+  }
+}
 
-  kinematics::Pose ee;
-  WholeBodyJacobian jac;
-  kinematics::ArmFrames frames;  // reused for the gravity torques at the same measured q_a
-  kinematics::pose_jacobian(c.mount, q_meas, c.ee_tip, ee, jac, frames);
+void Controller::compute_kinematics(Tick& t) const noexcept {
+  kinematics::pose_jacobian(config_.mount, t.q, config_.ee_tip, t.ee, t.jac, t.frames);
+}
 
+void Controller::set_level1(const ControllerInput& in, Tick& t) noexcept {
+  const ControllerConfig& c = config_;
   // Level 1 (eq. 5 plus an optional feed-forward): v1 = ff xd_d + Kv (xd_d - xd_a) + Kp (x_d - x_a), 6-D.
   TaskVec ee_velocity;
-  ee_velocity.noalias() = jac * dq_meas;
+  ee_velocity.noalias() = t.jac * t.dq;
   if (!filter_primed_) {
     ee_velocity_filtered_ = ee_velocity;
     filter_primed_ = true;
   } else {
     ee_velocity_filtered_ += filter_alpha_ * (ee_velocity - ee_velocity_filtered_);
   }
-  TaskVec error;
-  error.head<3>() = in.reference.ee_position - ee.position;
-  error.tail<3>() = rotation_log(c.ee_rotation * ee.rotation.transpose());
+  t.error.head<3>() = in.reference.ee_position - t.ee.position;
+  t.error.tail<3>() = rotation_log(c.ee_rotation * t.ee.rotation.transpose());
   TaskVec xd_d;
   xd_d << in.reference.ee_velocity, Vec3::Zero();
-  TaskVec v1 = c.clik_velocity_feedforward * xd_d + c.clik_kv.cwiseProduct(xd_d - ee_velocity_filtered_) +
-               c.clik_kp.cwiseProduct(error);
+  t.v1 = c.clik_velocity_feedforward * xd_d + c.clik_kv.cwiseProduct(xd_d - ee_velocity_filtered_) +
+         c.clik_kp.cwiseProduct(t.error);
 
   auto& l1 = problem_.level<0>();
-  l1.a = jac;
-  l1.b = v1;
+  l1.a = t.jac;
+  l1.b = t.v1;
+}
 
+void Controller::set_level2(const ControllerInput& in) noexcept {
+  const ControllerConfig& c = config_;
   // Level 2: H_b (base) + H_a (arm posture) toward their goals, eq. 7 divided by dt (same minimiser, better scaled)
   // or the brake-aware target (level2_target.hpp).
   auto& l2 = problem_.level<1>();
   l2.a.setZero();
   l2.b.setZero();
-  const JointLimits& bl = box_limits_;
-  const bool one_step = c.level2_target == Level2Target::kOneStep;
-  // Weighted velocity target (row i of b) of coordinate i for the row weight w, the error e (goal - q*) and the
-  // goal's own rate.
-  auto level2_row = [&](int i, double w, double e, double goal_rate) noexcept {
-    if (one_step) return w * e / dt;
-    const double decel = (e > 0.0) ? -bl.ddq_min.coeff(i) : bl.ddq_max.coeff(i);  // braking toward the goal
-    return w * (goal_rate + brake_aware_rate(e, c.level2_gain, decel, dt));
-  };
-  // The base reference's rate (finite difference over one tick, within the velocity limits): with it the base
-  // follows a moving reference without the lag v / K of a pure first-order approach. Eq. 7 has it implicitly
-  // (its e / dt contains the reference's step). 0 on the first tick after reset() or a safe stop.
-  BaseVec base_goal_rate = BaseVec::Zero();
-  if (base_reference_primed_) {
-    base_goal_rate = in.reference.base_pose - last_base_reference_;
-    base_goal_rate.coeffRef(2) = wrap_angle(base_goal_rate.coeff(2));
-    base_goal_rate = (base_goal_rate / dt).cwiseMax(bl.dq_min.head<kBaseDof>()).cwiseMin(bl.dq_max.head<kBaseDof>());
-  }
-  last_base_reference_ = in.reference.base_pose;
-  base_reference_primed_ = true;
+  const BaseVec base_goal_rate = base_reference_rate(in.reference);
   if (c.base_tracking) {
     const double w = c.base_tracking_weight;
     for (int i = 0; i < kBaseDof; ++i) {
@@ -356,7 +445,36 @@ Status Controller::step_impl(const ControllerInput& in, ControllerOutput& out) n
     l2.a.coeffRef(j, j) = w;
     l2.b.coeffRef(j) = level2_row(j, w, c.q_posture.coeff(i) - q_star_.coeff(j), 0.0);
   }
+}
 
+BaseVec Controller::base_reference_rate(const ReferenceSample& reference) noexcept {
+  const JointLimits& bl = box_limits_;
+  // The base reference's rate (finite difference over one tick, within the velocity limits): with it the base
+  // follows a moving reference without the lag v / K of a pure first-order approach. Eq. 7 has it implicitly
+  // (its e / dt contains the reference's step). 0 on the first tick after reset() or a safe stop.
+  BaseVec base_goal_rate = BaseVec::Zero();
+  if (base_reference_primed_) {
+    base_goal_rate = reference.base_pose - last_base_reference_;
+    base_goal_rate.coeffRef(2) = wrap_angle(base_goal_rate.coeff(2));
+    base_goal_rate =
+        (base_goal_rate / config_.dt).cwiseMax(bl.dq_min.head<kBaseDof>()).cwiseMin(bl.dq_max.head<kBaseDof>());
+  }
+  last_base_reference_ = reference.base_pose;
+  base_reference_primed_ = true;
+  return base_goal_rate;
+}
+
+double Controller::level2_row(int i, double weight, double error, double goal_rate) const noexcept {
+  // Weighted velocity target (row i of b) of coordinate i for the row weight, the error (goal - q*) and the goal's
+  // own rate.
+  const double dt = config_.dt;
+  if (config_.level2_target == Level2Target::kOneStep) return weight * error / dt;
+  const double decel = (error > 0.0) ? -box_limits_.ddq_min.coeff(i) : box_limits_.ddq_max.coeff(i);  // toward the goal
+  return weight * (goal_rate + brake_aware_rate(error, config_.level2_gain, decel, dt));
+}
+
+void Controller::set_joint_box(ControllerFaults& f) noexcept {
+  const JointLimits& bl = box_limits_;
   // Box: acceleration > velocity > position (arm), per joint; velocity and acceleration with the limit margin.
   for (int i = 0; i < kDof; ++i) {
     JointBoxInput bi{};
@@ -370,76 +488,83 @@ Status Controller::step_impl(const ControllerInput& in, ControllerOutput& out) n
       bi.q_star = q_star_.coeff(i);
       bi.q_min = bl.q_min.coeff(i - kBaseDof);
       bi.q_max = bl.q_max.coeff(i - kBaseDof);
-      bi.brake_aware = c.brake_aware_position_limits;
+      bi.brake_aware = config_.brake_aware_position_limits;
     }
-    const JointBox box = joint_box(bi, dt);
+    const JointBox box = joint_box(bi, config_.dt);
     problem_.lo.coeffRef(i) = box.lo;
     problem_.hi.coeffRef(i) = box.hi;
     f.limits_conflict = f.limits_conflict || box.conflict;
   }
+}
+
+void Controller::add_base_obstacle_limits(const ControllerInput& in, const Tick& t, ControllerOutput& out) noexcept {
   // Obstacle dampers of the base footprint, from the measured base pose (the real footprint, not q*).
   out.base_obstacle_rows = 0;
-  if (c.obstacles.count > 0) {
-    const BaseVec base_pose(in.base.x, in.base.y, in.base.yaw);
-    if (ok(collision_.build(base_pose, frames, c.obstacles, collision_rows_))) {
-      BaseVec lo = problem_.lo.head<kBaseDof>(), hi = problem_.hi.head<kBaseDof>();
-      const BaseObstacleBoxResult br = tighten_base_box(collision_rows_, lo, hi);
-      problem_.lo.head<kBaseDof>() = lo;
-      problem_.hi.head<kBaseDof>() = hi;
-      out.base_obstacle_rows = br.rows_applied;
-      f.obstacle_braking_short = br.short_of_braking;
-    }
-  }
-  problem_.x_tie.setZero();  // remaining freedom (if any): smallest velocity
+  if (config_.obstacles.count <= 0) return;
+  const BaseVec base_pose(in.base.x, in.base.y, in.base.yaw);
+  if (!ok(collision_.build(base_pose, t.frames, config_.obstacles, collision_rows_))) return;
+  BaseVec lo = problem_.lo.head<kBaseDof>(), hi = problem_.hi.head<kBaseDof>();
+  const BaseObstacleBoxResult br = tighten_base_box(collision_rows_, lo, hi);
+  problem_.lo.head<kBaseDof>() = lo;
+  problem_.hi.head<kBaseDof>() = hi;
+  out.base_obstacle_rows = br.rows_applied;
+  out.faults.obstacle_braking_short = br.short_of_braking;
+}
 
+Status Controller::solve_hqp(ControllerOutput& out) noexcept {
+  ControllerFaults& f = out.faults;
+  problem_.x_tie.setZero();  // remaining freedom (if any): smallest velocity
   const Status solve_status = solver_.solve(problem_, result_);
   out.hqp_outcome = result_.outcome;
   out.hqp_flags = result_.flags;
   out.hqp_iterations = result_.iterations;
   if (!ok(solve_status) || !result_.x.allFinite()) {
     f.hqp_failed = true;
-    write_safe_command(in, true, out);
-    f.eigen_assert = eigen_assert_count() != asserts_before;
     return ok(solve_status) ? Status::kInvalidArgument : solve_status;
   }
   f.hqp_iteration_limit = result_.flags.iteration_limit;
   f.limits_conflict = f.limits_conflict || result_.flags.box_repaired;
+  return Status::kOk;
+}
 
+void Controller::integrate() noexcept {
   // Integrate q* (the paper's integrated HQP state).
   dq_star_ = result_.x;
-  q_star_ += dq_star_ * dt;
+  q_star_ += dq_star_ * config_.dt;
+}
 
+void Controller::write_arm_command(const ControllerInput& in, const Tick& t, ControllerOutput& out) const noexcept {
+  const ControllerConfig& c = config_;
   // Eq. 8: joint impedance + gravity compensation at the measured arm position.
-  dynamics::gravity_torque(c.gravity, frames, out.gravity);
+  dynamics::gravity_torque(c.gravity, t.frames, out.gravity);
   const ArmVec dq_arm_star = dq_star_.tail<kArmDof>();
   const ArmVec q_arm_star = q_star_.tail<kArmDof>();
-  ArmVec tau = c.impedance_kd.cwiseProduct(dq_arm_star - dq_arm) + c.impedance_kp.cwiseProduct(q_arm_star - q_arm) +
+  ArmVec tau = c.impedance_kd.cwiseProduct(dq_arm_star - t.dq_arm) + c.impedance_kp.cwiseProduct(q_arm_star - t.q_arm) +
                out.gravity;
   const ArmVec tau_clamped = tau.cwiseMax(-c.tau_max).cwiseMin(c.tau_max);
-  f.torque_saturated = (tau_clamped.array() != tau.array()).any();
-
-  out.mode = Mode::kTracking;
-  out.dq = dq_star_;
-  out.q = q_star_;
+  out.faults.torque_saturated = (tau_clamped.array() != tau.array()).any();
   out.arm.timestamp = in.now;
   write_arm_array(q_arm_star, out.arm.q);
   write_arm_array(dq_arm_star, out.arm.dq);
   write_arm_array(tau_clamped, out.arm.tau);
   out.arm.hold = 0;
-  // Base: world-frame rates -> body twist at the measured heading (the frame the base executes it in).
+}
+
+void Controller::write_base_command(const ControllerInput& in, ControllerOutput& out) const noexcept {
+  // World-frame rates -> body twist at the measured heading (the frame the base executes it in).
   const BaseVec twist = kinematics::base_twist_from_rates(in.base.yaw, dq_star_.head<kBaseDof>());
   out.base.timestamp = in.now;
   out.base.vx = twist.coeff(0);
   out.base.vy = twist.coeff(1);
   out.base.wz = twist.coeff(2);
   out.base.stop = 0;
+}
 
-  out.task_error = error;
-  out.level1_target = v1;
-  out.level1_residual = (jac * dq_star_ - v1).squaredNorm();
-  out.ee_position = ee.position;
-  f.eigen_assert = eigen_assert_count() != asserts_before;
-  return Status::kOk;
+void Controller::write_diagnostics(const Tick& t, ControllerOutput& out) const noexcept {
+  out.task_error = t.error;
+  out.level1_target = t.v1;
+  out.level1_residual = (t.jac * dq_star_ - t.v1).squaredNorm();
+  out.ee_position = t.ee.position;
 }
 
 }  // namespace wbl::control

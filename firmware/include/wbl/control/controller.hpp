@@ -43,6 +43,7 @@
 #include <cstdint>
 
 #include "wbl/control/collision_rows.hpp"
+#include "wbl/control/controller_config_error.hpp"
 #include "wbl/control/workspace.hpp"
 #include "wbl/dynamics/panda_gravity.hpp"
 #include "wbl/hal/messages.hpp"
@@ -224,8 +225,9 @@ class Controller {
 
   /// Validates and stores `config` (min <= max everywhere, positive gains/thresholds/dt, finite values, orthonormal
   /// ee_rotation, posture inside the limits, valid mount, gravity model, workspace and HQP settings). On failure
-  /// returns kInvalidConfig and keeps the previous configuration. A new configuration requires reset() again.
-  [[nodiscard]] Status configure(const ControllerConfig& config) noexcept;
+  /// returns kInvalidConfig, keeps the previous configuration and sets *error (if non-null) to the first check that
+  /// failed and its field; on success *error is reset to kNone. A new configuration requires reset() again.
+  [[nodiscard]] Status configure(const ControllerConfig& config, ControllerConfigError* error = nullptr) noexcept;
 
   /// Initialises q* := measured q and dq* := 0. kNotInitialized before configure(); kInvalidArgument if the state is
   /// invalid or non-finite (nothing changed).
@@ -246,8 +248,26 @@ class Controller {
   [[nodiscard]] const hqp::WholeBodyHqpProblem& last_problem() const noexcept { return problem_; }
 
  private:
+  struct Tick;  // one tick's measured state, kinematics and level-1 task (controller.cpp)
+
   void resynchronize(const hal::BaseState& base, const hal::ArmState& arm) noexcept;
+  // The steps of one tick (file comment), in the order step_impl() calls them.
   [[nodiscard]] Status step_impl(const ControllerInput& in, ControllerOutput& out) noexcept;
+  [[nodiscard]] bool check_input(const ControllerInput& in, ControllerFaults& f) noexcept;
+  void measure(const ControllerInput& in, Tick& t) const noexcept;
+  void keep_q_star_consistent(const ControllerInput& in, const Tick& t, ControllerFaults& f) noexcept;
+  void compute_kinematics(Tick& t) const noexcept;
+  void set_level1(const ControllerInput& in, Tick& t) noexcept;
+  void set_level2(const ControllerInput& in) noexcept;
+  [[nodiscard]] BaseVec base_reference_rate(const ReferenceSample& reference) noexcept;
+  [[nodiscard]] double level2_row(int i, double weight, double error, double goal_rate) const noexcept;
+  void set_joint_box(ControllerFaults& f) noexcept;
+  void add_base_obstacle_limits(const ControllerInput& in, const Tick& t, ControllerOutput& out) noexcept;
+  [[nodiscard]] Status solve_hqp(ControllerOutput& out) noexcept;
+  void integrate() noexcept;
+  void write_arm_command(const ControllerInput& in, const Tick& t, ControllerOutput& out) const noexcept;
+  void write_base_command(const ControllerInput& in, ControllerOutput& out) const noexcept;
+  void write_diagnostics(const Tick& t, ControllerOutput& out) const noexcept;
   void write_safe_command(const ControllerInput& in, bool arm_q_usable, ControllerOutput& out) noexcept;
 
   ControllerConfig config_{};
