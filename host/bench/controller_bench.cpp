@@ -9,6 +9,7 @@
 #include <cmath>
 #include <ctime>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "wbl/control/controller.hpp"
@@ -77,8 +78,8 @@ void BM_ControllerStep(benchmark::State& state, Scenario scenario, bool base_tra
   control::ControllerConfig cfg;
   cfg.base_tracking = base_tracking;
   control::Controller ctrl;
-  if (!wbl::ok(ctrl.configure(cfg))) {
-    state.SkipWithError("configure failed");
+  if (control::ControllerConfigError error; !wbl::ok(ctrl.configure(cfg, &error))) {
+    state.SkipWithError((std::string("configure failed, field ") + error.field).c_str());
     return;
   }
   Plant plant;

@@ -134,7 +134,9 @@ Status Skill::init(const SkillConfig& config, const model::ModelImage& model, km
   cc.obstacles = config.obstacles;  // the base footprint keeps clear of the same map the placement uses
   cc.workspace = skill_workspace(config.obstacles);  // the room; the goal policy refuses targets outside it
   cc.collision.footprint = config.footprint;
-  if (const Status s = controller_.configure(cc); s != Status::kOk) return fail(InitStage::kController, s);
+  if (const Status s = controller_.configure(cc, err != nullptr ? &err->controller : nullptr); s != Status::kOk) {
+    return fail(InitStage::kController, s);
+  }
   world::BasePlacementConfig pc;
   pc.footprint = config.footprint;
   pc.mount = config.mount;

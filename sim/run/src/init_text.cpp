@@ -5,6 +5,10 @@
 namespace wbl::sim::run {
 
 std::string describe(const skill::InitError& e, const std::string& model_path, const Scenario* scenario) {
+  if (e.stage == skill::InitStage::kController) {  // built from the skill configuration, not from the model
+    return std::string(skill::to_string(e.stage)) + ": " + to_string(e.status) + ", field " + e.controller.field +
+           " (" + control::to_string(e.controller.problem) + ")";
+  }
   if (e.stage != skill::InitStage::kConfig) {
     return std::string(skill::to_string(e.stage)) + " (" + model_path + "): " + to_string(e.status);
   }

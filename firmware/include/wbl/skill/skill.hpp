@@ -145,6 +145,7 @@ struct InitError {
   InitStage stage = InitStage::kNone;
   Status status = Status::kOk;
   SkillError config{};  ///< kConfig: the field at fault
+  control::ControllerConfigError controller{};  ///< kController: the controller configuration's field at fault
 };
 
 class Skill {
