@@ -9,7 +9,8 @@ wbl_add_gtest(wbl_sim_unit_tests
 target_compile_definitions(wbl_sim_unit_tests PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(TARGET wbl_sim_run)
-  wbl_add_gtest(wbl_report_checks_test SOURCES report_checks_test.cpp tick_log_test.cpp init_text_test.cpp LIBS wbl::sim_run)
+  wbl_add_gtest(wbl_report_checks_test SOURCES report_checks_test.cpp tick_log_test.cpp init_text_test.cpp
+                LIBS wbl::sim_run)
 endif()
 if(TARGET wbl_sim_run AND TARGET wbl_learning)
   wbl_add_gtest(wbl_sim_model_load_test SOURCES model_load_test.cpp LIBS wbl::sim_run wbl::learning)

@@ -196,7 +196,7 @@ ArmVec ControllerConfig::panda_tau_max() noexcept { return Eigen::Map<const ArmV
 Status Controller::configure(const ControllerConfig& c, ControllerConfigError* error) noexcept {
   ControllerConfigError e = first_config_error(c);
   // Last: the solver keeps its previous settings on failure, and everything else has passed.
-  if (e.problem == Problem::kNone && !ok(solver_.configure(c.hqp))) e = ControllerConfigError{Problem::kRejected, "hqp"};
+  if (e.problem == Problem::kNone && !ok(solver_.configure(c.hqp))) e = {Problem::kRejected, "hqp"};
   if (error != nullptr) *error = e;
   if (e.problem != Problem::kNone) return Status::kInvalidConfig;
 
