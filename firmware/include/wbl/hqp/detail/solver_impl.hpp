@@ -40,25 +40,25 @@ template <typename State>
 inline void add_to_w(State& s, int var, std::int8_t side) noexcept {
   const auto uv = static_cast<std::size_t>(var);
   s.x.coeffRef(var) = side > 0 ? s.hi.coeff(var) : s.lo.coeff(var);
-  s.side[uv] = side;
-  s.in_w[uv] = true;
-  s.w_list[static_cast<std::size_t>(s.w_count++)] = var;
+  s.bound_side[uv] = side;
+  s.in_working_set[uv] = true;
+  s.working_set[static_cast<std::size_t>(s.working_size++)] = var;
 }
 
 template <typename State>
 inline void remove_from_w(State& s, int var) noexcept {
   int k = 0;
-  for (int j = 0; j < s.w_count; ++j) {
-    const int v = s.w_list[static_cast<std::size_t>(j)];
+  for (int j = 0; j < s.working_size; ++j) {
+    const int v = s.working_set[static_cast<std::size_t>(j)];
     if (v != var) {
-      s.w_list[static_cast<std::size_t>(k++)] = v;
-    } else if (j < s.vv_rows) {
-      s.vv_rows = j;  // the range-space factor's rows before the removed one stay valid
+      s.working_set[static_cast<std::size_t>(k++)] = v;
+    } else if (j < s.vtv_factor_rows) {
+      s.vtv_factor_rows = j;  // the range-space factor's rows before the removed one stay valid
     }
   }
-  s.w_count = k;
-  s.in_w[static_cast<std::size_t>(var)] = false;
-  s.side[static_cast<std::size_t>(var)] = 0;
+  s.working_size = k;
+  s.in_working_set[static_cast<std::size_t>(var)] = false;
+  s.bound_side[static_cast<std::size_t>(var)] = 0;
 }
 
 /// In-place Cholesky of the leading n x n block of g (lower). False if a pivot is <= rel * (largest diagonal):
@@ -115,21 +115,21 @@ inline void cholesky_solve(const G& g, int n, V& c) noexcept {
 /// g <- lower Cholesky factor of At'At (r x r). True iff At (M x r) has full column rank with cond(At) <~ 1e5 (pivot
 /// floor 1e-10 of the largest diagonal, as in compute_step's normal equations).
 template <int M, typename State, typename G>
-[[nodiscard]] inline bool factor_at_gram(const State& s, G& g) noexcept {
-  for (int j = 0; j < s.r; ++j)
-    for (int i = j; i < s.r; ++i)
-      g.coeffRef(i, j) = s.at.col(i).template head<M>().dot(s.at.col(j).template head<M>());
-  return cholesky(g, s.r, 1e-10);
+[[nodiscard]] inline bool factor_task_gram(const State& s, G& g) noexcept {
+  for (int j = 0; j < s.basis_dim; ++j)
+    for (int i = j; i < s.basis_dim; ++i)
+      g.coeffRef(i, j) = s.task_in_basis.col(i).template head<M>().dot(s.task_in_basis.col(j).template head<M>());
+  return cholesky(g, s.basis_dim, 1e-10);
 }
 
 /// At = A Z (M x r) for the level; a == nullptr: identity level (At = Z).
 template <int M, typename State>
 inline void project_task(State& s, const Eigen::Matrix<double, M, State::kN>* a) noexcept {
   constexpr int N = State::kN;
-  if (s.z_selection) {
-    for (int j = 0; j < s.r; ++j) {
-      const int var = s.z_sel[static_cast<std::size_t>(j)];
-      auto col = s.at.col(j).template head<M>();
+  if (s.basis_is_selection) {
+    for (int j = 0; j < s.basis_dim; ++j) {
+      const int var = s.selected_var[static_cast<std::size_t>(j)];
+      auto col = s.task_in_basis.col(j).template head<M>();
       if (a != nullptr) {
         col = a->col(var);
       } else {
@@ -137,31 +137,31 @@ inline void project_task(State& s, const Eigen::Matrix<double, M, State::kN>* a)
         col.coeffRef(var) = 1.0;
       }
     }
-    for (int j = s.r; j < N; ++j) s.at.col(j).setZero();  // the fixed-size products below rely on it
+    for (int j = s.basis_dim; j < N; ++j) s.task_in_basis.col(j).setZero();  // the fixed-size products below rely on it
     return;
   }
-  for (int j = 0; j < s.r; ++j) {
-    auto col = s.at.col(j).template head<M>();
+  for (int j = 0; j < s.basis_dim; ++j) {
+    auto col = s.task_in_basis.col(j).template head<M>();
     if (a == nullptr) {
-      if constexpr (M == N) col = s.z.col(j);
+      if constexpr (M == N) col = s.basis.col(j);
       continue;
     }
     // A z_j as a sum of A's columns: fixed-length axpys (vectorised), no GEMV call
-    col = a->col(0) * s.z.coeff(0, j);
-    for (int k = 1; k < N; ++k) col += a->col(k) * s.z.coeff(k, j);
+    col = a->col(0) * s.basis.coeff(0, j);
+    for (int k = 1; k < N; ++k) col += a->col(k) * s.basis.coeff(k, j);
   }
 }
 
 /// resid = A x - b (a == nullptr: x - b). Fixed-size Eigen expressions: vectorised, no temporaries.
 template <int M, typename State>
-inline void residual(State& s, const Eigen::Matrix<double, M, State::kN>* a,
+inline void update_residual(State& s, const Eigen::Matrix<double, M, State::kN>* a,
                      const Eigen::Matrix<double, M, 1>& b) noexcept {
   if (a != nullptr) {
     Eigen::Matrix<double, M, 1> acc = a->col(0) * s.x.coeff(0) - b;  // column axpys in registers: no GEMV call
     for (int k = 1; k < State::kN; ++k) acc += a->col(k) * s.x.coeff(k);
-    s.resid.template head<M>() = acc;
+    s.residual.template head<M>() = acc;
   } else if constexpr (M == State::kN) {
-    s.resid.template head<M>() = s.x - b;
+    s.residual.template head<M>() = s.x - b;
   }
 }
 
@@ -170,62 +170,62 @@ inline void residual(State& s, const Eigen::Matrix<double, M, State::kN>* a,
 template <typename State>
 inline void build_directions(State& s) noexcept {
   constexpr int N = State::kN;
-  if (s.z_selection) {
-    s.p = 0;
-    for (int j = 0; j < s.r; ++j)
-      if (!s.in_w[static_cast<std::size_t>(s.z_sel[static_cast<std::size_t>(j)])]) s.p_idx[static_cast<std::size_t>(s.p++)] = j;
+  if (s.basis_is_selection) {
+    s.face_dim = 0;
+    for (int j = 0; j < s.basis_dim; ++j)
+      if (!s.in_working_set[static_cast<std::size_t>(s.selected_var[static_cast<std::size_t>(j)])]) s.face_u_index[static_cast<std::size_t>(s.face_dim++)] = j;
     return;
   }
-  const int w = s.w_count;
+  const int w = s.working_size;
   for (int c = 0; c < w; ++c) {
-    const int var = s.w_list[static_cast<std::size_t>(c)];
-    for (int i = 0; i < s.r; ++i) s.wqr.m.coeffRef(i, c) = s.z.coeff(var, i);
+    const int var = s.working_set[static_cast<std::size_t>(c)];
+    for (int i = 0; i < s.basis_dim; ++i) s.held_qr.m.coeffRef(i, c) = s.basis.coeff(var, i);
   }
-  s.wqr.factor_select(s.r, w, 1e-9);
-  if (s.wqr.rank < w) {
+  s.held_qr.factor_select(s.basis_dim, w, 1e-9);
+  if (s.held_qr.rank < w) {
     std::array<int, N> keep{};
-    for (int k = 0; k < s.wqr.rank; ++k)
-      keep[static_cast<std::size_t>(k)] = s.w_list[static_cast<std::size_t>(s.wqr.perm[static_cast<std::size_t>(k)])];
+    for (int k = 0; k < s.held_qr.rank; ++k)
+      keep[static_cast<std::size_t>(k)] = s.working_set[static_cast<std::size_t>(s.held_qr.perm[static_cast<std::size_t>(k)])];
     for (int c = 0; c < w; ++c) {
-      const int var = s.w_list[static_cast<std::size_t>(c)];
+      const int var = s.working_set[static_cast<std::size_t>(c)];
       bool kept = false;
-      for (int k = 0; k < s.wqr.rank; ++k) kept = kept || keep[static_cast<std::size_t>(k)] == var;
+      for (int k = 0; k < s.held_qr.rank; ++k) kept = kept || keep[static_cast<std::size_t>(k)] == var;
       if (!kept) {
-        s.in_w[static_cast<std::size_t>(var)] = false;
-        s.side[static_cast<std::size_t>(var)] = 0;
+        s.in_working_set[static_cast<std::size_t>(var)] = false;
+        s.bound_side[static_cast<std::size_t>(var)] = 0;
       }
     }
-    for (int k = 0; k < s.wqr.rank; ++k) s.w_list[static_cast<std::size_t>(k)] = keep[static_cast<std::size_t>(k)];
-    s.w_count = s.wqr.rank;
+    for (int k = 0; k < s.held_qr.rank; ++k) s.working_set[static_cast<std::size_t>(k)] = keep[static_cast<std::size_t>(k)];
+    s.working_size = s.held_qr.rank;
   }
-  const int wr = s.wqr.rank;
-  s.p = s.r - wr;
+  const int wr = s.held_qr.rank;
+  s.face_dim = s.basis_dim - wr;
   if (wr == 0) return;  // nothing held: P = I (p == r), and compute_step skips both products with it
-  for (int j = 0; j < s.p; ++j) {
-    for (int i = 0; i < s.r; ++i) s.pm.coeffRef(i, j) = i == wr + j ? 1.0 : 0.0;
-    auto col = s.pm.col(j);
-    s.wqr.apply_q(col);
+  for (int j = 0; j < s.face_dim; ++j) {
+    for (int i = 0; i < s.basis_dim; ++i) s.face_basis.coeffRef(i, j) = i == wr + j ? 1.0 : 0.0;
+    auto col = s.face_basis.col(j);
+    s.held_qr.apply_q(col);
   }
 }
 
 /// Minimum-norm least-squares step: s = argmin ||B s + resid||, B = At P; then du = P s, step = Z du.
 template <int M, typename State>
 inline void compute_step(State& s, double rank_tol) noexcept {
-  const int p = s.p;
+  const int p = s.face_dim;
   s.step.setZero();
   if (p == 0) return;
   // B = At P (M x p)
-  if (s.z_selection) {
+  if (s.basis_is_selection) {
     for (int j = 0; j < p; ++j) {
-      s.bm.col(j).template head<M>() = s.at.col(s.p_idx[static_cast<std::size_t>(j)]).template head<M>();
+      s.task_in_face.col(j).template head<M>() = s.task_in_basis.col(s.face_u_index[static_cast<std::size_t>(j)]).template head<M>();
     }
-  } else if (p == s.r) {  // P = I
-    for (int j = 0; j < p; ++j) s.bm.col(j).template head<M>() = s.at.col(j).template head<M>();
+  } else if (p == s.basis_dim) {  // P = I
+    for (int j = 0; j < p; ++j) s.task_in_face.col(j).template head<M>() = s.task_in_basis.col(j).template head<M>();
   } else {
     for (int j = 0; j < p; ++j) {
-      auto col = s.bm.col(j).template head<M>();
-      col = s.at.col(0).template head<M>() * s.pm.coeff(0, j);
-      for (int k = 1; k < s.r; ++k) col += s.at.col(k).template head<M>() * s.pm.coeff(k, j);
+      auto col = s.task_in_face.col(j).template head<M>();
+      col = s.task_in_basis.col(0).template head<M>() * s.face_basis.coeff(0, j);
+      for (int k = 1; k < s.basis_dim; ++k) col += s.task_in_basis.col(k).template head<M>() * s.face_basis.coeff(k, j);
     }
   }
   // Normal equations with Cholesky (fast path); rank-deficient or badly conditioned -> pivoted QR (exact path).
@@ -234,170 +234,170 @@ inline void compute_step(State& s, double rank_tol) noexcept {
   if (p <= M) {
     for (int j = 0; j < p; ++j)
       for (int i = j; i < p; ++i)
-        s.gm.coeffRef(i, j) = s.bm.col(i).template head<M>().dot(s.bm.col(j).template head<M>());
-    if (cholesky(s.gm, p, kCholRel)) {
-      for (int j = 0; j < p; ++j) s.sv.coeffRef(j) = -s.bm.col(j).template head<M>().dot(s.resid.template head<M>());
-      cholesky_solve(s.gm, p, s.sv);
+        s.gram.coeffRef(i, j) = s.task_in_face.col(i).template head<M>().dot(s.task_in_face.col(j).template head<M>());
+    if (cholesky(s.gram, p, kCholRel)) {
+      for (int j = 0; j < p; ++j) s.face_step.coeffRef(j) = -s.task_in_face.col(j).template head<M>().dot(s.residual.template head<M>());
+      cholesky_solve(s.gram, p, s.face_step);
       done = true;
     }
   } else {
-    if (s.z_selection) {
+    if (s.basis_is_selection) {
       // B B' = At At' - sum over held columns (At At' is formed once per level): cheaper when few bounds are held.
-      auto g = s.gm.template topLeftCorner<M, M>();
-      g = s.g0.template topLeftCorner<M, M>();
-      for (int c = 0; c < s.w_count; ++c) {
-        const auto held = s.at.col(s.u_of[static_cast<std::size_t>(s.w_list[static_cast<std::size_t>(c)])]).template head<M>();
+      auto g = s.gram.template topLeftCorner<M, M>();
+      g = s.gram_unlocked.template topLeftCorner<M, M>();
+      for (int c = 0; c < s.working_size; ++c) {
+        const auto held = s.task_in_basis.col(s.u_index_of[static_cast<std::size_t>(s.working_set[static_cast<std::size_t>(c)])]).template head<M>();
         g.noalias() -= held.lazyProduct(held.transpose());  // full M x M rank-1 update: vectorised, no call
       }
     } else {
       for (int j = 0; j < M; ++j)
         for (int i = j; i < M; ++i) {
           double v = 0.0;
-          for (int k = 0; k < p; ++k) v += s.bm.coeff(i, k) * s.bm.coeff(j, k);
-          s.gm.coeffRef(i, j) = v;
+          for (int k = 0; k < p; ++k) v += s.task_in_face.coeff(i, k) * s.task_in_face.coeff(j, k);
+          s.gram.coeffRef(i, j) = v;
         }
     }
-    if (cholesky(s.gm, M, kCholRel)) {
-      for (int i = 0; i < M; ++i) s.tmp_m.coeffRef(i) = -s.resid.coeff(i);
-      cholesky_solve(s.gm, M, s.tmp_m);
-      for (int j = 0; j < p; ++j) s.sv.coeffRef(j) = s.bm.col(j).template head<M>().dot(s.tmp_m.template head<M>());
+    if (cholesky(s.gram, M, kCholRel)) {
+      for (int i = 0; i < M; ++i) s.task_scratch.coeffRef(i) = -s.residual.coeff(i);
+      cholesky_solve(s.gram, M, s.task_scratch);
+      for (int j = 0; j < p; ++j) s.face_step.coeffRef(j) = s.task_in_face.col(j).template head<M>().dot(s.task_scratch.template head<M>());
       done = true;
     }
   }
   if (!done) {
     // B' Pi = Q R (pivoted, rank rho); B = Pi R' Q'; with t = Q' s: R' t = -Pi' resid, minimum norm t(rho:p) = 0.
     for (int i = 0; i < M; ++i)
-      for (int j = 0; j < p; ++j) s.bqr.m.coeffRef(j, i) = s.bm.coeff(i, j);
-    s.bqr.factor_pivoted(p, M, rank_tol);
-    const int rho = s.bqr.rank;
+      for (int j = 0; j < p; ++j) s.task_qr.m.coeffRef(j, i) = s.task_in_face.coeff(i, j);
+    s.task_qr.factor_pivoted(p, M, rank_tol);
+    const int rho = s.task_qr.rank;
     if (rho == 0) return;
-    for (int j = 0; j < M; ++j) s.tmp_m.coeffRef(j) = -s.resid.coeff(s.bqr.perm[static_cast<std::size_t>(j)]);
+    for (int j = 0; j < M; ++j) s.task_scratch.coeffRef(j) = -s.residual.coeff(s.task_qr.perm[static_cast<std::size_t>(j)]);
     if (rho == M) {
-      s.bqr.solve_rt(s.tmp_m, rho);
+      s.task_qr.solve_rt(s.task_scratch, rho);
     } else {
       for (int i = 0; i < rho; ++i)
-        for (int j = 0; j < M; ++j) s.lsqr.m.coeffRef(j, i) = j >= i ? s.bqr.m.coeff(i, j) : 0.0;
-      s.lsqr.factor_select(M, rho, 0.0);
-      s.lsqr.apply_qt(s.tmp_m);
-      s.lsqr.solve_r(s.tmp_m, s.lsqr.rank);
+        for (int j = 0; j < M; ++j) s.ls_qr.m.coeffRef(j, i) = j >= i ? s.task_qr.m.coeff(i, j) : 0.0;
+      s.ls_qr.factor_select(M, rho, 0.0);
+      s.ls_qr.apply_qt(s.task_scratch);
+      s.ls_qr.solve_r(s.task_scratch, s.ls_qr.rank);
     }
-    for (int j = 0; j < p; ++j) s.sv.coeffRef(j) = j < rho ? s.tmp_m.coeff(j) : 0.0;
-    s.bqr.apply_q(s.sv);
+    for (int j = 0; j < p; ++j) s.face_step.coeffRef(j) = j < rho ? s.task_scratch.coeff(j) : 0.0;
+    s.task_qr.apply_q(s.face_step);
   }
   // step = Z P s
-  if (s.z_selection) {
+  if (s.basis_is_selection) {
     for (int j = 0; j < p; ++j)
-      s.step.coeffRef(s.z_sel[static_cast<std::size_t>(s.p_idx[static_cast<std::size_t>(j)])]) = s.sv.coeff(j);
+      s.step.coeffRef(s.selected_var[static_cast<std::size_t>(s.face_u_index[static_cast<std::size_t>(j)])]) = s.face_step.coeff(j);
     return;
   }
-  if (p == s.r) {  // P = I
-    s.du = s.sv;
+  if (p == s.basis_dim) {  // P = I
+    s.u_step = s.face_step;
   } else {
-    for (int k = 0; k < s.r; ++k) {
+    for (int k = 0; k < s.basis_dim; ++k) {
       double v = 0.0;
-      for (int j = 0; j < p; ++j) v += s.pm.coeff(k, j) * s.sv.coeff(j);
-      s.du.coeffRef(k) = v;
+      for (int j = 0; j < p; ++j) v += s.face_basis.coeff(k, j) * s.face_step.coeff(j);
+      s.u_step.coeffRef(k) = v;
     }
   }
-  for (int k = 0; k < s.r; ++k) s.step.noalias() += s.z.col(k) * s.du.coeff(k);
+  for (int k = 0; k < s.basis_dim; ++k) s.step.noalias() += s.basis.col(k) * s.u_step.coeff(k);
 }
 
 /// Multipliers of the working set (sign-corrected: >= 0 means the bound is right to hold) from g_u = At' resid.
-/// Needs build_directions (wqr) for the current W and an exact resid.
+/// Needs build_directions (held_qr) for the current W and an exact resid.
 template <int M, typename State>
 inline void compute_multipliers(State& s) noexcept {
-  if (s.w_count == 0) return;
-  for (int j = 0; j < s.r; ++j) s.du.coeffRef(j) = s.at.col(j).template head<M>().dot(s.resid.template head<M>());
-  if (s.z_selection) {
-    for (int c = 0; c < s.w_count; ++c) {
-      const auto var = static_cast<std::size_t>(s.w_list[static_cast<std::size_t>(c)]);
-      s.lambda[var] = -static_cast<double>(s.side[var]) * s.du.coeff(s.u_of[var]);
+  if (s.working_size == 0) return;
+  for (int j = 0; j < s.basis_dim; ++j) s.u_step.coeffRef(j) = s.task_in_basis.col(j).template head<M>().dot(s.residual.template head<M>());
+  if (s.basis_is_selection) {
+    for (int c = 0; c < s.working_size; ++c) {
+      const auto var = static_cast<std::size_t>(s.working_set[static_cast<std::size_t>(c)]);
+      s.multiplier[var] = -static_cast<double>(s.bound_side[var]) * s.u_step.coeff(s.u_index_of[var]);
     }
     return;
   }
   // Y_W' mu = g_u  ->  mu = R^-1 (Q' g_u)(0:w)
-  s.wqr.apply_qt(s.du);
-  s.wqr.solve_r(s.du, s.w_count);
-  for (int c = 0; c < s.w_count; ++c) {
-    const auto var = static_cast<std::size_t>(s.w_list[static_cast<std::size_t>(c)]);
-    s.lambda[var] = -static_cast<double>(s.side[var]) * s.du.coeff(c);
+  s.held_qr.apply_qt(s.u_step);
+  s.held_qr.solve_r(s.u_step, s.working_size);
+  for (int c = 0; c < s.working_size; ++c) {
+    const auto var = static_cast<std::size_t>(s.working_set[static_cast<std::size_t>(c)]);
+    s.multiplier[var] = -static_cast<double>(s.bound_side[var]) * s.u_step.coeff(c);
   }
 }
 
 /// Range-space step: d = argmin ||At d + resid|| subject to Y_W d = 0 (Y_W: the rows of Z of the held variables)
 /// from the KKT system H d + g + Y_W' mu = 0, g = At' resid:
 ///   V = L^-1 Y_W',  y = L^-1 g,  (V'V) mu = -V'y,  d = -L'^-1 (y + V mu);  step = Z d.
-/// mu are the multipliers of W at the face optimum x + step (s.lambda, sign-corrected as compute_multipliers does),
+/// mu are the multipliers of W at the face optimum x + step (s.multiplier, sign-corrected as compute_multipliers does),
 /// so a full step needs no second gradient. False when V'V fails its pivot floor (Y_W's rows numerically dependent):
 /// the caller then takes the nullspace path for this iteration, which drops the dependent rows.
 template <int M, typename State>
 [[nodiscard]] inline bool range_space_step(State& s) noexcept {
-  const int r = s.r;
-  const int w = s.w_count;
+  const int r = s.basis_dim;
+  const int w = s.working_size;
   for (int j = 0; j < r; ++j)
-    s.yv.coeffRef(j) = s.at.col(j).template head<M>().dot(s.resid.template head<M>());
-  cholesky_forward(s.hl, r, s.yv);  // y = L^-1 g
+    s.range_rhs.coeffRef(j) = s.task_in_basis.col(j).template head<M>().dot(s.residual.template head<M>());
+  cholesky_forward(s.hessian_factor, r, s.range_rhs);  // y = L^-1 g
   if (w > 0) {
     if (w > r) return false;  // more held rows than freedom: some are dependent
     // New rows of W (appended since the last step): V column v = L^-1 (row `var` of Z)' and the next row of the
     // Cholesky factor of V'V. A row whose part orthogonal to the earlier ones is below 1e-5 of its norm is dependent.
-    for (int c = s.vv_rows; c < w; ++c) {
-      const int var = s.w_list[static_cast<std::size_t>(c)];
+    for (int c = s.vtv_factor_rows; c < w; ++c) {
+      const int var = s.working_set[static_cast<std::size_t>(c)];
       const auto uvar = static_cast<std::size_t>(var);
-      if (!s.v_valid[uvar]) {
-        auto v = s.vm.col(var);
-        if (s.z_selection) {
+      if (!s.v_by_var_valid[uvar]) {
+        auto v = s.v_by_var.col(var);
+        if (s.basis_is_selection) {
           v.setZero();
-          v.coeffRef(s.u_of[uvar]) = 1.0;
+          v.coeffRef(s.u_index_of[uvar]) = 1.0;
         } else {
-          v = s.z.row(var).transpose();
+          v = s.basis.row(var).transpose();
         }
-        cholesky_forward(s.hl, r, v);
-        s.v_valid[uvar] = true;
+        cholesky_forward(s.hessian_factor, r, v);
+        s.v_by_var_valid[uvar] = true;
       }
       double dd = 0.0;
-      for (int k = 0; k < r; ++k) dd += s.vm.coeff(k, var) * s.vm.coeff(k, var);
+      for (int k = 0; k < r; ++k) dd += s.v_by_var.coeff(k, var) * s.v_by_var.coeff(k, var);
       const double diag0 = dd;
       for (int j = 0; j < c; ++j) {
-        const int vj = s.w_list[static_cast<std::size_t>(j)];
+        const int vj = s.working_set[static_cast<std::size_t>(j)];
         double v = 0.0;
-        for (int k = 0; k < r; ++k) v += s.vm.coeff(k, var) * s.vm.coeff(k, vj);
-        for (int k = 0; k < j; ++k) v -= s.vv.coeff(c, k) * s.vv.coeff(j, k);
-        v /= s.vv.coeff(j, j);
-        s.vv.coeffRef(c, j) = v;
+        for (int k = 0; k < r; ++k) v += s.v_by_var.coeff(k, var) * s.v_by_var.coeff(k, vj);
+        for (int k = 0; k < j; ++k) v -= s.vtv_factor.coeff(c, k) * s.vtv_factor.coeff(j, k);
+        v /= s.vtv_factor.coeff(j, j);
+        s.vtv_factor.coeffRef(c, j) = v;
         dd -= v * v;
       }
       if (!(dd > 1e-10 * diag0)) return false;
-      s.vv.coeffRef(c, c) = std::sqrt(dd);
-      s.vv_rows = c + 1;
+      s.vtv_factor.coeffRef(c, c) = std::sqrt(dd);
+      s.vtv_factor_rows = c + 1;
     }
     // (V'V) mu = -V'y
     for (int c = 0; c < w; ++c) {
-      const int var = s.w_list[static_cast<std::size_t>(c)];
+      const int var = s.working_set[static_cast<std::size_t>(c)];
       double t = 0.0;
-      for (int k = 0; k < r; ++k) t -= s.vm.coeff(k, var) * s.yv.coeff(k);
-      s.mu.coeffRef(c) = t;
+      for (int k = 0; k < r; ++k) t -= s.v_by_var.coeff(k, var) * s.range_rhs.coeff(k);
+      s.held_multipliers.coeffRef(c) = t;
     }
-    cholesky_solve(s.vv, w, s.mu);
+    cholesky_solve(s.vtv_factor, w, s.held_multipliers);
     for (int c = 0; c < w; ++c) {
-      const auto var = static_cast<std::size_t>(s.w_list[static_cast<std::size_t>(c)]);
-      s.lambda[var] = static_cast<double>(s.side[var]) * s.mu.coeff(c);
+      const auto var = static_cast<std::size_t>(s.working_set[static_cast<std::size_t>(c)]);
+      s.multiplier[var] = static_cast<double>(s.bound_side[var]) * s.held_multipliers.coeff(c);
     }
     // y + V mu
     for (int c = 0; c < w; ++c) {
-      const int var = s.w_list[static_cast<std::size_t>(c)];
-      const double m = s.mu.coeff(c);
-      for (int i = 0; i < r; ++i) s.yv.coeffRef(i) += s.vm.coeff(i, var) * m;
+      const int var = s.working_set[static_cast<std::size_t>(c)];
+      const double m = s.held_multipliers.coeff(c);
+      for (int i = 0; i < r; ++i) s.range_rhs.coeffRef(i) += s.v_by_var.coeff(i, var) * m;
     }
   }
-  s.du = s.yv;
-  cholesky_backward(s.hl, r, s.du);  // du = L'^-1 (y + V mu); the step is -Z du
+  s.u_step = s.range_rhs;
+  cholesky_backward(s.hessian_factor, r, s.u_step);  // du = L'^-1 (y + V mu); the step is -Z du
   s.step.setZero();
-  if (s.z_selection) {
-    for (int j = 0; j < r; ++j) s.step.coeffRef(s.z_sel[static_cast<std::size_t>(j)]) = -s.du.coeff(j);
+  if (s.basis_is_selection) {
+    for (int j = 0; j < r; ++j) s.step.coeffRef(s.selected_var[static_cast<std::size_t>(j)]) = -s.u_step.coeff(j);
     return true;
   }
-  for (int k = 0; k < r; ++k) s.step.noalias() -= s.z.col(k) * s.du.coeff(k);
+  for (int k = 0; k < r; ++k) s.step.noalias() -= s.basis.col(k) * s.u_step.coeff(k);
   return true;
 }
 
@@ -406,21 +406,21 @@ template <typename State, typename Qr>
 inline void shrink_z(State& s, const Qr& qr, int c0, int n) noexcept {
   constexpr int N = State::kN;
   using Vec = Eigen::Matrix<double, N, 1>;
-  if (s.z_selection) {
+  if (s.basis_is_selection) {
     // Z_new = S basis: the basis columns scattered to the selected rows (in place when nothing is locked: S = I)
-    const bool identity = s.r == N;
-    if (!identity) s.z.setZero();
+    const bool identity = s.basis_dim == N;
+    if (!identity) s.basis.setZero();
     for (int j = 0; j < n; ++j) {
       Vec v = Vec::Zero();
       v.coeffRef(c0 + j) = 1.0;
       qr.apply_q(v);
       if (identity) {
-        s.z.col(j) = v;
+        s.basis.col(j) = v;
       } else {
-        for (int k = 0; k < s.r; ++k) s.z.coeffRef(s.z_sel[static_cast<std::size_t>(k)], j) = v.coeff(k);
+        for (int k = 0; k < s.basis_dim; ++k) s.basis.coeffRef(s.selected_var[static_cast<std::size_t>(k)], j) = v.coeff(k);
       }
     }
-    s.z_selection = false;
+    s.basis_is_selection = false;
   } else {
     // Z_new = Z basis as column axpys (fixed-length columns), built aside: Z is read while it is replaced
     Eigen::Matrix<double, N, N> zn;
@@ -428,196 +428,263 @@ inline void shrink_z(State& s, const Qr& qr, int c0, int n) noexcept {
       Vec v = Vec::Zero();
       v.coeffRef(c0 + j) = 1.0;
       qr.apply_q(v);
-      Vec col = s.z.col(0) * v.coeff(0);
-      for (int k = 1; k < s.r; ++k) col += s.z.col(k) * v.coeff(k);
+      Vec col = s.basis.col(0) * v.coeff(0);
+      for (int k = 1; k < s.basis_dim; ++k) col += s.basis.col(k) * v.coeff(k);
       zn.col(j) = col;
     }
-    for (int j = 0; j < n; ++j) s.z.col(j) = zn.col(j);
+    for (int j = 0; j < n; ++j) s.basis.col(j) = zn.col(j);
   }
-  s.r = n;
+  s.basis_dim = n;
+}
+
+/// Scale of the level gradient A'(A x - b), for the relative multiplier thresholds (finite input, checked by
+/// solve(): the vectorised max of |.| is exact whatever its order).
+template <int M, typename State>
+[[nodiscard]] inline double gradient_scale(const State& s, const Eigen::Matrix<double, M, State::kN>* a,
+                                           const Eigen::Matrix<double, M, 1>& b) noexcept {
+  constexpr int N = State::kN;
+  const double amax = a == nullptr ? 1.0 : a->cwiseAbs().maxCoeff();
+  const double bmax = b.cwiseAbs().maxCoeff();
+  const double xmax = s.x.cwiseAbs().maxCoeff();
+  return static_cast<double>(M) * amax * (bmax + static_cast<double>(N) * amax * xmax) + 1e-300;
+}
+
+/// Level setup: A Z, the residual, (selection mode, wide levels) A Z (A Z)' over all unlocked columns, and the
+/// range-space factor L L' = H = (AZ)'(AZ), once for the whole level (W changes only the small w x w system).
+template <int M, typename State>
+inline void assemble_level(State& s, const Eigen::Matrix<double, M, State::kN>* a,
+                           const Eigen::Matrix<double, M, 1>& b) noexcept {
+  if (s.basis_is_selection)
+    for (int j = 0; j < s.basis_dim; ++j) s.u_index_of[static_cast<std::size_t>(s.selected_var[static_cast<std::size_t>(j)])] = j;
+  project_task<M>(s, a);
+  update_residual<M>(s, a, b);
+  if (s.basis_is_selection && s.basis_dim > M) {
+    s.gram_unlocked.template topLeftCorner<M, M>().noalias() =
+        s.task_in_basis.template topRows<M>().lazyProduct(s.task_in_basis.template topRows<M>().transpose());  // columns >= r are zero
+  }
+  s.range_space = s.basis_dim <= M && factor_task_gram<M>(s, s.hessian_factor);
+  s.vtv_factor_rows = 0;
+  s.v_by_var_valid.fill(false);
+}
+
+/// The equality-constrained least-squares step of the current face (W held): the range-space step when it applies
+/// (true: it also gave the multipliers of W), else the nullspace step (false).
+template <int M, typename State>
+[[nodiscard]] inline bool face_least_squares_step(State& s, double rank_tol) noexcept {
+  if (s.range_space && range_space_step<M>(s)) return true;
+  s.vtv_factor_rows = 0;  // build_directions may drop rows of W
+  build_directions(s);
+  compute_step<M>(s, rank_tol);
+  return false;
+}
+
+/// Cold start, first step: if the full step leaves the box in many coordinates (a saturated level), clamp it into
+/// the box and hold every clamped variable at its bound instead of meeting those bounds one ratio test at a time.
+/// The iterate stays feasible and W consistent, so this is the same primal active-set method from a better start;
+/// a wrong guess is released by its multiplier. True if it moved x (the residual is then stale).
+template <typename State>
+[[nodiscard]] inline bool seed_working_set_from_step(State& s) noexcept {
+  constexpr int N = State::kN;
+  int leaving = 0;
+  for (int i = 0; i < N; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    if (s.locked[ui] || s.in_working_set[ui]) continue;
+    const double v = s.x.coeff(i) + s.step.coeff(i);
+    leaving += (v > s.hi.coeff(i) || v < s.lo.coeff(i)) ? 1 : 0;
+  }
+  if (leaving < 2) return false;
+  for (int i = 0; i < N; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    if (s.locked[ui] || s.in_working_set[ui]) continue;
+    const double v = s.x.coeff(i) + s.step.coeff(i);
+    if (v >= s.hi.coeff(i) || v <= s.lo.coeff(i)) {
+      add_to_w(s, i, v >= s.hi.coeff(i) ? std::int8_t{1} : std::int8_t{-1});
+    } else {
+      s.x.coeffRef(i) = v;
+    }
+  }
+  return true;
+}
+
+/// Ratio test against the bounds that are not held, then x <- x + alpha step. True if a bound blocked the step
+/// (alpha < 1): that bound is then held (added to W).
+template <typename State>
+[[nodiscard]] inline bool move_to_first_blocking_bound(State& s) noexcept {
+  constexpr int N = State::kN;
+  const double thr = 1e-12 * s.step.cwiseAbs().maxCoeff();
+  double alpha = 1.0;
+  int block = -1;
+  std::int8_t block_side = 0;
+  for (int i = 0; i < N; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    if (s.locked[ui] || s.in_working_set[ui]) continue;
+    const double di = s.step.coeff(i);
+    if (di > thr) {
+      const double room = s.hi.coeff(i) - s.x.coeff(i);
+      if (room < alpha * di) {
+        alpha = dmax(0.0, room / di);
+        block = i;
+        block_side = 1;
+      }
+    } else if (di < -thr) {
+      const double room = s.lo.coeff(i) - s.x.coeff(i);
+      if (room > alpha * di) {
+        alpha = dmax(0.0, room / di);
+        block = i;
+        block_side = -1;
+      }
+    }
+  }
+  for (int i = 0; i < N; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    if (s.locked[ui] || s.in_working_set[ui]) continue;  // held variables stay exactly on their bound
+    const double v = s.x.coeff(i) + alpha * s.step.coeff(i);
+    s.x.coeffRef(i) = dmin(dmax(v, s.lo.coeff(i)), s.hi.coeff(i));
+  }
+  if (block < 0) return false;
+  add_to_w(s, block, block_side);
+  return true;
+}
+
+/// KKT check at the optimum of the current face: the held variable with the most negative multiplier below
+/// `release_below` (< 0), or -1 if there is none (the level is optimal).
+template <typename State>
+[[nodiscard]] inline int bound_to_release(const State& s, double release_below) noexcept {
+  int worst = -1;
+  double wl = release_below;
+  for (int c = 0; c < s.working_size; ++c) {
+    const int var = s.working_set[static_cast<std::size_t>(c)];
+    const double l = s.multiplier[static_cast<std::size_t>(var)];
+    if (l < wl) {
+      wl = l;
+      worst = var;
+    }
+  }
+  return worst;
+}
+
+/// Primal active-set iterations of one level until its KKT conditions hold. False if Settings::max_iterations ran
+/// out first (s.limit_hit).
+template <int M, typename State>
+[[nodiscard]] inline bool active_set_loop(State& s, const Settings& cfg, const Eigen::Matrix<double, M, State::kN>* a,
+                                          const Eigen::Matrix<double, M, 1>& b, double gscale,
+                                          bool seed_working_set) noexcept {
+  for (;;) {
+    if (s.iterations >= cfg.max_iterations) {
+      s.limit_hit = true;
+      return false;
+    }
+    ++s.iterations;
+    const bool range_step = face_least_squares_step<M>(s, cfg.rank_tolerance);
+    if (seed_working_set) {
+      seed_working_set = false;
+      if (seed_working_set_from_step(s)) {
+        update_residual<M>(s, a, b);
+        continue;
+      }
+    }
+    const bool blocked = move_to_first_blocking_bound(s);
+    update_residual<M>(s, a, b);
+    if (blocked) continue;
+    // At the optimum of the current face: check the multipliers (the range-space step already gave them).
+    if (!range_step) compute_multipliers<M>(s);
+    const int worst = bound_to_release(s, -cfg.dual_tolerance * gscale);
+    if (worst < 0) return true;
+    remove_from_w(s, worst);
+  }
+}
+
+/// Locks the strongly active bounds (multiplier > lock_above): lower levels must not move them (that would raise
+/// this level's objective). They leave W; the rest of W is the next level's start. Returns how many, in `newly`.
+template <typename State>
+[[nodiscard]] inline int lock_strongly_active_bounds(State& s, double lock_above, int level,
+                                                     std::array<int, State::kN>& newly) noexcept {
+  int nl = 0;
+  for (int c = 0; c < s.working_size; ++c) {
+    const int var = s.working_set[static_cast<std::size_t>(c)];
+    if (s.multiplier[static_cast<std::size_t>(var)] > lock_above) newly[static_cast<std::size_t>(nl++)] = var;
+  }
+  for (int k = 0; k < nl; ++k) {
+    const int var = newly[static_cast<std::size_t>(k)];
+    const std::int8_t sd = s.bound_side[static_cast<std::size_t>(var)];
+    remove_from_w(s, var);
+    s.bound_side[static_cast<std::size_t>(var)] = sd;
+    s.locked[static_cast<std::size_t>(var)] = true;
+    s.locked_at[static_cast<std::size_t>(var)] = static_cast<std::int8_t>(level);
+  }
+  return nl;
+}
+
+/// Z <- Z null([Y_L; A Z]) for the lower levels, Y_L the rows of the `nl` variables just locked (`newly`).
+template <int M, typename State>
+inline void shrink_basis_for_lower_levels(State& s, const Settings& cfg, const Eigen::Matrix<double, M, State::kN>& a,
+                                          const std::array<int, State::kN>& newly, int nl) noexcept {
+  // A Z with full column rank leaves no freedom for any lower level, whatever is locked: prove it before paying
+  // for a basis shrink (the usual end of the last task level).
+  if (s.range_space || (s.basis_dim <= M && factor_task_gram<M>(s, s.gram))) {
+    s.basis_dim = 0;
+    return;
+  }
+  if (nl > 0) {
+    if (s.basis_is_selection) {
+      int k = 0;
+      for (int j = 0; j < s.basis_dim; ++j) {
+        const int var = s.selected_var[static_cast<std::size_t>(j)];
+        if (s.locked[static_cast<std::size_t>(var)]) continue;
+        for (int i = 0; i < M; ++i) s.task_in_basis.coeffRef(i, k) = s.task_in_basis.coeff(i, j);
+        s.selected_var[static_cast<std::size_t>(k++)] = var;
+      }
+      s.basis_dim = k;
+    } else {
+      for (int c = 0; c < nl; ++c)
+        for (int i = 0; i < s.basis_dim; ++i) s.held_qr.m.coeffRef(i, c) = s.basis.coeff(newly[static_cast<std::size_t>(c)], i);
+      s.held_qr.factor_select(s.basis_dim, nl, 1e-9);
+      shrink_z(s, s.held_qr, s.held_qr.rank, s.basis_dim - s.held_qr.rank);
+      project_task<M>(s, &a);
+    }
+  }
+  if (s.basis_dim == 0) return;
+  if (nl > 0 && s.basis_dim <= M && factor_task_gram<M>(s, s.gram)) {
+    s.basis_dim = 0;
+    return;
+  }
+  // Z <- Z null(A Z): QR of (A Z)' (r x M) keeping the independent task rows (in order; a row whose part
+  // orthogonal to the previous ones is below rank_tolerance of its norm is dependent); Q's trailing columns span
+  // the nullspace.
+  for (int i = 0; i < M; ++i)
+    for (int j = 0; j < s.basis_dim; ++j) s.task_qr.m.coeffRef(j, i) = s.task_in_basis.coeff(i, j);
+  s.task_qr.factor_select(s.basis_dim, M, std::sqrt(cfg.rank_tolerance));
+  const int rho = s.task_qr.rank;
+  if (rho == 0) return;
+  if (rho >= s.basis_dim) {
+    s.basis_dim = 0;
+    return;
+  }
+  shrink_z(s, s.task_qr, rho, s.basis_dim - rho);
+}
+
+/// Level end: lock the strongly active bounds and shrink Z to what the lower levels may still use (the tie-break
+/// level, a == nullptr, leaves no freedom).
+template <int M, typename State>
+inline void commit_level(State& s, const Settings& cfg, const Eigen::Matrix<double, M, State::kN>* a, int level,
+                         double gscale) noexcept {
+  std::array<int, State::kN> newly{};
+  const int nl = lock_strongly_active_bounds(s, cfg.lock_tolerance * gscale, level, newly);
+  if (a == nullptr) {
+    s.basis_dim = 0;
+    return;
+  }
+  shrink_basis_for_lower_levels<M>(s, cfg, *a, newly, nl);
 }
 
 /// Solves one level. `a == nullptr` is the identity (tie-break) level with target b. update_z: lock and shrink Z.
 template <int M, typename State>
 inline void run_level(State& s, const Settings& cfg, const Eigen::Matrix<double, M, State::kN>* a,
                       const Eigen::Matrix<double, M, 1>& b, int level, bool update_z, bool seed_working_set) noexcept {
-  constexpr int N = State::kN;
-  // Scale of the level gradient, for the relative multiplier thresholds.
-  // (finite input, checked by solve(): the vectorised max of |.| is exact whatever its order)
-  const double amax = a == nullptr ? 1.0 : a->cwiseAbs().maxCoeff();
-  const double bmax = b.cwiseAbs().maxCoeff();
-  const double xmax = s.x.cwiseAbs().maxCoeff();
-  const double gscale = static_cast<double>(M) * amax * (bmax + static_cast<double>(N) * amax * xmax) + 1e-300;
-
-  if (s.z_selection)
-    for (int j = 0; j < s.r; ++j) s.u_of[static_cast<std::size_t>(s.z_sel[static_cast<std::size_t>(j)])] = j;
-  project_task<M>(s, a);
-  residual<M>(s, a, b);
-  if (s.z_selection && s.r > M) {
-    s.g0.template topLeftCorner<M, M>().noalias() =
-        s.at.template topRows<M>().lazyProduct(s.at.template topRows<M>().transpose());  // columns >= r are zero
-  }
-  // Range-space setup: L L' = H = At'At once for the whole level (W changes only the small w x w system).
-  s.range_space = s.r <= M && factor_at_gram<M>(s, s.hl);
-  s.vv_rows = 0;
-  s.v_valid.fill(false);
-
-  for (;;) {
-    if (s.iterations >= cfg.max_iterations) {
-      s.limit_hit = true;
-      return;
-    }
-    ++s.iterations;
-    const bool range_step = s.range_space && range_space_step<M>(s);
-    if (!range_step) {
-      s.vv_rows = 0;  // build_directions may drop rows of W
-      build_directions(s);
-      compute_step<M>(s, cfg.rank_tolerance);
-    }
-
-    if (seed_working_set) {
-      // Cold start, first step: if the full step leaves the box in many coordinates (a saturated level), clamp it
-      // into the box and hold every clamped variable at its bound instead of meeting those bounds one ratio test
-      // at a time. The iterate stays feasible and W consistent, so this is the same primal active-set method from
-      // a better start; a wrong guess is released by its multiplier.
-      seed_working_set = false;
-      int leaving = 0;
-      for (int i = 0; i < N; ++i) {
-        const auto ui = static_cast<std::size_t>(i);
-        if (s.locked[ui] || s.in_w[ui]) continue;
-        const double v = s.x.coeff(i) + s.step.coeff(i);
-        leaving += (v > s.hi.coeff(i) || v < s.lo.coeff(i)) ? 1 : 0;
-      }
-      if (leaving >= 2) {
-        for (int i = 0; i < N; ++i) {
-          const auto ui = static_cast<std::size_t>(i);
-          if (s.locked[ui] || s.in_w[ui]) continue;
-          const double v = s.x.coeff(i) + s.step.coeff(i);
-          if (v >= s.hi.coeff(i) || v <= s.lo.coeff(i)) {
-            add_to_w(s, i, v >= s.hi.coeff(i) ? std::int8_t{1} : std::int8_t{-1});
-          } else {
-            s.x.coeffRef(i) = v;
-          }
-        }
-        residual<M>(s, a, b);
-        continue;
-      }
-    }
-
-    // Ratio test against the bounds that are not held.
-    const double thr = 1e-12 * s.step.cwiseAbs().maxCoeff();
-    double alpha = 1.0;
-    int block = -1;
-    std::int8_t block_side = 0;
-    for (int i = 0; i < N; ++i) {
-      const auto ui = static_cast<std::size_t>(i);
-      if (s.locked[ui] || s.in_w[ui]) continue;
-      const double di = s.step.coeff(i);
-      if (di > thr) {
-        const double room = s.hi.coeff(i) - s.x.coeff(i);
-        if (room < alpha * di) {
-          alpha = dmax(0.0, room / di);
-          block = i;
-          block_side = 1;
-        }
-      } else if (di < -thr) {
-        const double room = s.lo.coeff(i) - s.x.coeff(i);
-        if (room > alpha * di) {
-          alpha = dmax(0.0, room / di);
-          block = i;
-          block_side = -1;
-        }
-      }
-    }
-    for (int i = 0; i < N; ++i) {
-      const auto ui = static_cast<std::size_t>(i);
-      if (s.locked[ui] || s.in_w[ui]) continue;  // held variables stay exactly on their bound
-      const double v = s.x.coeff(i) + alpha * s.step.coeff(i);
-      s.x.coeffRef(i) = dmin(dmax(v, s.lo.coeff(i)), s.hi.coeff(i));
-    }
-    if (block >= 0) {
-      add_to_w(s, block, block_side);
-      residual<M>(s, a, b);
-      continue;
-    }
-    residual<M>(s, a, b);
-    // At the optimum of the current face: check the multipliers (the range-space step already gave them).
-    if (!range_step) compute_multipliers<M>(s);
-    int worst = -1;
-    double wl = -cfg.dual_tolerance * gscale;
-    for (int c = 0; c < s.w_count; ++c) {
-      const int var = s.w_list[static_cast<std::size_t>(c)];
-      const double l = s.lambda[static_cast<std::size_t>(var)];
-      if (l < wl) {
-        wl = l;
-        worst = var;
-      }
-    }
-    if (worst < 0) break;
-    remove_from_w(s, worst);
-  }
-
-  if (!update_z) return;
-  // Lock the strongly active bounds: lower levels must not move them (that would raise this level's objective).
-  std::array<int, N> newly{};
-  int nl = 0;
-  for (int c = 0; c < s.w_count; ++c) {
-    const int var = s.w_list[static_cast<std::size_t>(c)];
-    if (s.lambda[static_cast<std::size_t>(var)] > cfg.lock_tolerance * gscale) newly[static_cast<std::size_t>(nl++)] = var;
-  }
-  for (int k = 0; k < nl; ++k) {
-    const int var = newly[static_cast<std::size_t>(k)];
-    const std::int8_t sd = s.side[static_cast<std::size_t>(var)];
-    remove_from_w(s, var);
-    s.side[static_cast<std::size_t>(var)] = sd;
-    s.locked[static_cast<std::size_t>(var)] = true;
-    s.locked_at[static_cast<std::size_t>(var)] = static_cast<std::int8_t>(level);
-  }
-  if (a == nullptr) {
-    s.r = 0;
-    return;
-  }
-  // At with full column rank leaves no freedom for any lower level, whatever is locked: prove it before paying for
-  // a basis shrink (the usual end of the last task level).
-  if (s.range_space || (s.r <= M && factor_at_gram<M>(s, s.gm))) {
-    s.r = 0;
-    return;
-  }
-  if (nl > 0) {
-    if (s.z_selection) {
-      int k = 0;
-      for (int j = 0; j < s.r; ++j) {
-        const int var = s.z_sel[static_cast<std::size_t>(j)];
-        if (s.locked[static_cast<std::size_t>(var)]) continue;
-        for (int i = 0; i < M; ++i) s.at.coeffRef(i, k) = s.at.coeff(i, j);
-        s.z_sel[static_cast<std::size_t>(k++)] = var;
-      }
-      s.r = k;
-    } else {
-      for (int c = 0; c < nl; ++c)
-        for (int i = 0; i < s.r; ++i) s.wqr.m.coeffRef(i, c) = s.z.coeff(newly[static_cast<std::size_t>(c)], i);
-      s.wqr.factor_select(s.r, nl, 1e-9);
-      shrink_z(s, s.wqr, s.wqr.rank, s.r - s.wqr.rank);
-      project_task<M>(s, a);
-    }
-  }
-  if (s.r == 0) return;
-  if (nl > 0 && s.r <= M && factor_at_gram<M>(s, s.gm)) {
-    s.r = 0;
-    return;
-  }
-  // Z <- Z null(At): QR of At' (r x M) keeping the independent task rows (in order; a row whose part orthogonal to
-  // the previous ones is below rank_tolerance of its norm is dependent); Q's trailing columns span the nullspace.
-  for (int i = 0; i < M; ++i)
-    for (int j = 0; j < s.r; ++j) s.bqr.m.coeffRef(j, i) = s.at.coeff(i, j);
-  s.bqr.factor_select(s.r, M, std::sqrt(cfg.rank_tolerance));
-  const int rho = s.bqr.rank;
-  if (rho == 0) return;
-  if (rho >= s.r) {
-    s.r = 0;
-    return;
-  }
-  shrink_z(s, s.bqr, rho, s.r - rho);
+  const double gscale = gradient_scale<M>(s, a, b);
+  assemble_level<M>(s, a, b);
+  if (!active_set_loop<M>(s, cfg, a, b, gscale, seed_working_set)) return;  // iteration limit: no commit
+  if (update_z) commit_level<M>(s, cfg, a, level, gscale);
 }
 
 template <int M, int N>
@@ -668,9 +735,9 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
 
   s.iterations = 0;
   s.limit_hit = false;
-  s.w_count = 0;
-  s.z_selection = true;
-  s.r = 0;
+  s.working_size = 0;
+  s.basis_is_selection = true;
+  s.basis_dim = 0;
   const bool warm = settings_.warm_start && s.warm_valid;
   for (int i = 0; i < N; ++i) {
     const auto ui = static_cast<std::size_t>(i);
@@ -687,14 +754,14 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
     s.fixed[ui] = lo == hi;
     s.locked[ui] = s.fixed[ui];
     s.locked_at[ui] = -1;
-    s.in_w[ui] = false;
-    s.side[ui] = 0;
-    s.lambda[ui] = 0.0;
+    s.in_working_set[ui] = false;
+    s.bound_side[ui] = 0;
+    s.multiplier[ui] = 0.0;
     if (s.fixed[ui]) {
       s.x.coeffRef(i) = lo;
       continue;
     }
-    s.z_sel[static_cast<std::size_t>(s.r++)] = i;
+    s.selected_var[static_cast<std::size_t>(s.basis_dim++)] = i;
     if (warm) {
       const std::int8_t ps = s.prev_side[ui];
       if (ps != 0) {
@@ -708,17 +775,17 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
   }
   out.flags.warm_started = warm;
 
-  int free_dim = s.r;
+  int free_dim = s.basis_dim;
   [&]<std::size_t... K>(std::index_sequence<K...>) {
-    ((s.limit_hit || s.r == 0
+    ((s.limit_hit || s.basis_dim == 0
           ? void()
           : detail::run_level<ProblemType::kRows[K]>(
                 s, settings_, &std::get<K>(p.levels).a, std::get<K>(p.levels).b, static_cast<int>(K),
                 static_cast<int>(K) + 1 < kLevels || settings_.tie_break, K == 0 && !warm)),
      ...);
   }(kIdx);
-  free_dim = s.r;
-  if (settings_.tie_break && !s.limit_hit && s.r > 0) {
+  free_dim = s.basis_dim;
+  if (settings_.tie_break && !s.limit_hit && s.basis_dim > 0) {
     detail::run_level<N>(s, settings_, static_cast<const Eigen::Matrix<double, N, N>*>(nullptr), p.x_tie, kLevels,
                          false, false);
   }
@@ -734,13 +801,13 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
     BoundState b = BoundState::kFree;
     if (s.fixed[ui]) {
       b = BoundState::kFixed;
-    } else if (s.in_w[ui] || s.locked[ui]) {
-      b = s.side[ui] > 0 ? BoundState::kUpper : BoundState::kLower;
+    } else if (s.in_working_set[ui] || s.locked[ui]) {
+      b = s.bound_side[ui] > 0 ? BoundState::kUpper : BoundState::kLower;
     }
     out.bound[ui] = b;
     out.locked_at[ui] = s.fixed[ui] ? static_cast<std::int8_t>(-1) : s.locked_at[ui];
     out.active_bounds += b != BoundState::kFree ? 1 : 0;
-    s.prev_side[ui] = (b == BoundState::kLower || b == BoundState::kUpper) ? s.side[ui] : static_cast<std::int8_t>(0);
+    s.prev_side[ui] = (b == BoundState::kLower || b == BoundState::kUpper) ? s.bound_side[ui] : static_cast<std::int8_t>(0);
   }
   [&]<std::size_t... K>(std::index_sequence<K...>) {
     ((out.objective[K] = detail::objective(std::get<K>(p.levels).a, std::get<K>(p.levels).b, s.x)), ...);

@@ -1,6 +1,11 @@
 #pragma once
 /// @file solver_state.hpp
 /// The solver's owned, fixed-size workspace (internal; see hqp.hpp for the public API).
+///
+/// Notation (solver_impl.hpp): x (N) the variables; the current level is ||A x - b||^2 with A (M x N). The freedom
+/// left by the earlier levels is x = x_start + Z u with Z the basis (N x r). W is the working set (bounds held), Y_W
+/// the rows of Z of the held variables, P = null(Y_W) (r x p) the face's free directions. Units are the caller's:
+/// the project's x are joint velocities [rad/s | m/s], and every matrix here is dimensionless or in A's units.
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
@@ -14,71 +19,80 @@ template <int N, int... Rows>
 struct SolverState {
   // Every buffer starts zeroed: the padded fixed-size products in householder.hpp read (and multiply by zero) the
   // entries beyond the part in use, so those must never be uninitialised memory.
-  /// Largest row count of any level, including the N-row tie-break level.
   static constexpr int kN = N;
+  /// Largest row count of any level, including the N-row tie-break level.
   static constexpr int kMaxRows = std::max({N, Rows...});
   using Vec = Eigen::Matrix<double, N, 1>;
+  using RowsByVars = Eigen::Matrix<double, kMaxRows, N>;
+  using RowsByRows = Eigen::Matrix<double, kMaxRows, kMaxRows>;
+  using VarsByVars = Eigen::Matrix<double, N, N>;
+  using RowVec = Eigen::Matrix<double, kMaxRows, 1>;
 
-  Vec x = Vec::Zero();  ///< current iterate (always inside the box)
-  Vec lo = Vec::Zero();
-  Vec hi = Vec::Zero();
-  std::array<std::int8_t, N> side{};       ///< -1 at lower, +1 at upper, 0 free (value, not working-set membership)
-  std::array<bool, N> in_w{};              ///< in the working set of the current level
+  // --- Box and bound bookkeeping (per variable) ---
+  Vec x = Vec::Zero();   ///< current iterate (N, always inside the box)
+  Vec lo = Vec::Zero();  ///< lower bounds (N, after box repair)
+  Vec hi = Vec::Zero();  ///< upper bounds (N, after box repair)
+  std::array<std::int8_t, N> bound_side{};  ///< -1 at lower, +1 at upper, 0 free (value, not working-set membership)
+  std::array<bool, N> in_working_set{};    ///< held at its bound in the current level's working set W
   std::array<bool, N> locked{};            ///< no longer a degree of freedom (fixed box or locked by a level)
   std::array<bool, N> fixed{};             ///< lo == hi (given or repaired)
   std::array<std::int8_t, N> locked_at{};  ///< level that locked the bound, -1 if none
-  std::array<double, N> lambda{};          ///< last multiplier (sign-corrected, >= 0 means "keep")
-  std::array<int, N> w_list{};             ///< working set, in insertion order
-  int w_count = 0;
+  std::array<double, N> multiplier{};      ///< last multiplier of the bound (sign-corrected, >= 0 means "keep")
+  std::array<int, N> working_set{};        ///< W: the held variables, in insertion order
+  int working_size = 0;                    ///< |W|
 
-  /// Orthonormal basis Z (N x r) of the freedom left by the levels solved so far. While `z_selection` is true Z is
-  /// the column selection of the unlocked variables (z_sel), which makes the first level cheap. Each level works in
-  /// u-coordinates (x = x_start + Z u): At = A Z (M x r), working-set rows Y_W = rows of Z.
-  Eigen::Matrix<double, N, N> z = Eigen::Matrix<double, N, N>::Zero();
-  int r = 0;
-  bool z_selection = true;
-  std::array<int, N> z_sel{};
-  std::array<int, N> u_of{};  ///< selection mode: u-index of each unlocked variable
+  // --- Freedom left by the earlier levels ---
+  /// Orthonormal basis Z (N x r) of the freedom left by the levels solved so far. While `basis_is_selection` is
+  /// true Z is the column selection of the unlocked variables (selected_var), which makes the first level cheap.
+  /// Each level works in u-coordinates (x = x_start + Z u): A Z (M x r), working-set rows Y_W = rows of Z.
+  VarsByVars basis = VarsByVars::Zero();
+  int basis_dim = 0;  ///< r, the number of columns of Z in use
+  bool basis_is_selection = true;
+  std::array<int, N> selected_var{};  ///< selection mode: the variable of each column of Z (r entries)
+  std::array<int, N> u_index_of{};    ///< selection mode: u-index (column of Z) of each unlocked variable
 
-  Eigen::Matrix<double, kMaxRows, N> at = Eigen::Matrix<double, kMaxRows, N>::Zero();  ///< A Z (M x r)
-  Eigen::Matrix<double, kMaxRows, 1> resid = Eigen::Matrix<double, kMaxRows, 1>::Zero();  ///< A x - b
+  // --- The current level ---
+  RowsByVars task_in_basis = RowsByVars::Zero();  ///< A Z (M x r; columns >= r zero)
+  RowVec residual = RowVec::Zero();               ///< A x - b (M), in b's units
   /// P = null(Y_W) (r x p), non-selection mode; not formed when p == r (nothing held: P = I)
-  Eigen::Matrix<double, N, N> pm = Eigen::Matrix<double, N, N>::Zero();
-  std::array<int, N> p_idx{};             ///< selection mode: u-indices of the free coordinates
-  int p = 0;
-  Eigen::Matrix<double, kMaxRows, N> bm = Eigen::Matrix<double, kMaxRows, N>::Zero();  ///< B = At P (M x p)
-  Eigen::Matrix<double, kMaxRows, kMaxRows> gm = Eigen::Matrix<double, kMaxRows, kMaxRows>::Zero();  ///< normal matrix (Cholesky in place)
-  Eigen::Matrix<double, kMaxRows, kMaxRows> g0 = Eigen::Matrix<double, kMaxRows, kMaxRows>::Zero();  ///< selection mode: At At' over all unlocked columns
-  Eigen::Matrix<double, kMaxRows, 1> tmp_m = Eigen::Matrix<double, kMaxRows, 1>::Zero();
-  Eigen::Matrix<double, N, 1> sv = Eigen::Matrix<double, N, 1>::Zero();  ///< LS solution s (p)
-  Eigen::Matrix<double, N, 1> du = Eigen::Matrix<double, N, 1>::Zero();  ///< u-step (r) / scratch
-  Vec step = Vec::Zero();          ///< x-step (N)
+  VarsByVars face_basis = VarsByVars::Zero();
+  std::array<int, N> face_u_index{};  ///< selection mode: u-indices of the free coordinates (p entries)
+  int face_dim = 0;                   ///< p, the dimension of the current face
+  RowsByVars task_in_face = RowsByVars::Zero();  ///< B = A Z P (M x p)
+  /// Normal matrix of the least-squares step, Cholesky factor in place: B'B (p x p) when p <= M, else B B' (M x M).
+  /// Also scratch for the full-rank test of A Z at the level end.
+  RowsByRows gram = RowsByRows::Zero();
+  RowsByRows gram_unlocked = RowsByRows::Zero();  ///< selection mode: (A Z)(A Z)' over all unlocked columns (M x M)
+  RowVec task_scratch = RowVec::Zero();           ///< M-vector scratch of the least-squares step
+  Vec face_step = Vec::Zero();                    ///< least-squares solution s in face coordinates (p)
+  Vec u_step = Vec::Zero();                       ///< step in u-coordinates, P s (r); also the u-gradient (A Z)' resid
+  Vec step = Vec::Zero();                         ///< x-step Z P s (N)
 
-  /// Range-space path (levels whose At has full column rank r <= M): H = At'At = L L' once per level; per iteration
-  /// V = L^-1 Y_W' (r x w) and the w x w Cholesky of V'V give the step and the multipliers together.
+  /// Range-space path (levels whose A Z has full column rank r <= M): H = (AZ)'(AZ) = L L' once per level; per
+  /// iteration V = L^-1 Y_W' (r x w) and the w x w Cholesky of V'V give the step and the multipliers together.
   bool range_space = false;
-  Eigen::Matrix<double, N, N> hl = Eigen::Matrix<double, N, N>::Zero();  ///< L (lower) of H = At'At
-  /// V = L^-1 Y_W' by variable: column `var` (r entries) is valid while v_valid[var] (reset at each level start).
-  Eigen::Matrix<double, N, N> vm = Eigen::Matrix<double, N, N>::Zero();
-  std::array<bool, N> v_valid{};
-  /// Cholesky factor of V'V in working-set order (row c <-> w_list[c]). Rows [0, vv_rows) are valid: appending to W
-  /// keeps them, removing position c keeps rows [0, c).
-  Eigen::Matrix<double, N, N> vv = Eigen::Matrix<double, N, N>::Zero();
-  int vv_rows = 0;
-  Eigen::Matrix<double, N, 1> yv = Eigen::Matrix<double, N, 1>::Zero();  ///< y = L^-1 At' resid (r)
-  Eigen::Matrix<double, N, 1> mu = Eigen::Matrix<double, N, 1>::Zero();  ///< multipliers of W (w)
+  VarsByVars hessian_factor = VarsByVars::Zero();  ///< L (lower, r x r) of H = (AZ)'(AZ)
+  /// V = L^-1 Y_W' by variable: column `var` (r entries) is valid while v_by_var_valid[var] (reset at level start).
+  VarsByVars v_by_var = VarsByVars::Zero();
+  std::array<bool, N> v_by_var_valid{};
+  /// Cholesky factor (lower, w x w) of V'V in working-set order (row c <-> working_set[c]). Rows [0,
+  /// vtv_factor_rows) are valid: appending to W keeps them, removing position c keeps rows [0, c).
+  VarsByVars vtv_factor = VarsByVars::Zero();
+  int vtv_factor_rows = 0;
+  Vec range_rhs = Vec::Zero();         ///< y = L^-1 (AZ)' resid (r), then y + V mu
+  Vec held_multipliers = Vec::Zero();  ///< mu, multipliers of W in working-set order (w)
 
-  HouseholderQr<N, N> wqr;                ///< QR of Y_W' (r x w), also Y_L'
-  HouseholderQr<N, kMaxRows> bqr;         ///< pivoted QR of B' (p x M) / At' (r x M)
-  HouseholderQr<kMaxRows, N> lsqr;        ///< QR of the rank-deficient least-squares stage (M x rank)
+  HouseholderQr<N, N> held_qr;         ///< QR of Y_W' (r x w), also of Y_L' (the rows a level locks)
+  HouseholderQr<N, kMaxRows> task_qr;  ///< pivoted QR of B' (p x M) / (A Z)' (r x M)
+  HouseholderQr<kMaxRows, N> ls_qr;    ///< QR of the rank-deficient least-squares stage (M x rank)
 
-  Vec prev_x = Vec::Zero();
+  // --- Warm start and outcome of the current solve ---
+  Vec prev_x = Vec::Zero();                ///< previous solve's solution (N)
   std::array<std::int8_t, N> prev_side{};  ///< previous solve's working set (bound side), 0 = free
   bool warm_valid = false;
 
-  int iterations = 0;
-  bool limit_hit = false;
-  bool unreachable = false;
+  int iterations = 0;      ///< active-set iterations of this solve, all levels
+  bool limit_hit = false;  ///< Settings::max_iterations reached
 };
 
 }  // namespace wbl::hqp::detail
