@@ -22,6 +22,8 @@
 #include <cmath>
 #include <utility>
 
+#include "wbl/linalg/cholesky.hpp"
+
 namespace wbl::hqp {
 namespace detail {
 
@@ -61,6 +63,14 @@ inline void remove_from_w(State& s, int var) noexcept {
   s.bound_side[static_cast<std::size_t>(var)] = 0;
 }
 
+// Cholesky on the solver's fixed-size Eigen buffers: views of wbl::linalg's routines (column-major data() and the
+// compile-time outer stride), in its sequential summation order.
+template <typename G>
+[[nodiscard]] constexpr int leading_dimension() noexcept {
+  static_assert(!G::IsRowMajor, "wbl::linalg works on column-major storage");
+  return static_cast<int>(G::OuterStrideAtCompileTime);
+}
+
 /// In-place Cholesky of the leading n x n block of g (lower). False if a pivot is <= rel * (largest diagonal):
 /// then the caller takes the rank-revealing QR path (the normal equations square the condition number).
 template <typename G>
@@ -69,40 +79,20 @@ template <typename G>
   for (int i = 0; i < n; ++i) dm = dmax(dm, g.coeff(i, i));
   const double floor = rel * dm;
   if (!(dm > 0.0)) return false;
-  for (int j = 0; j < n; ++j) {
-    double d = g.coeff(j, j);
-    for (int k = 0; k < j; ++k) d -= g.coeff(j, k) * g.coeff(j, k);
-    if (!(d > floor)) return false;
-    const double ljj = std::sqrt(d);
-    g.coeffRef(j, j) = ljj;
-    const double inv = 1.0 / ljj;
-    for (int i = j + 1; i < n; ++i) {
-      double v = g.coeff(i, j);
-      for (int k = 0; k < j; ++k) v -= g.coeff(i, k) * g.coeff(j, k);
-      g.coeffRef(i, j) = v * inv;
-    }
-  }
-  return true;
+  return linalg::cholesky_lower<linalg::SumOrder::kSequential>(g.data(), n, leading_dimension<G>(),
+                                                              linalg::PivotFloor{floor, 0.0});
 }
 
 /// c <- L^-1 c in place (forward substitution with the lower factor in g).
 template <typename G, typename V>
 inline void cholesky_forward(const G& g, int n, V& c) noexcept {
-  for (int i = 0; i < n; ++i) {
-    double v = c.coeff(i);
-    for (int k = 0; k < i; ++k) v -= g.coeff(i, k) * c.coeff(k);
-    c.coeffRef(i) = v / g.coeff(i, i);
-  }
+  linalg::forward_subst(g.data(), n, leading_dimension<G>(), c.data());
 }
 
 /// c <- L'^-1 c in place (back substitution with the lower factor in g).
 template <typename G, typename V>
 inline void cholesky_backward(const G& g, int n, V& c) noexcept {
-  for (int i = n - 1; i >= 0; --i) {
-    double v = c.coeff(i);
-    for (int k = i + 1; k < n; ++k) v -= g.coeff(k, i) * c.coeff(k);
-    c.coeffRef(i) = v / g.coeff(i, i);
-  }
+  linalg::backward_subst_t<linalg::SumOrder::kSequential>(g.data(), n, leading_dimension<G>(), c.data());
 }
 
 /// Solves (L L') y = c in place.

@@ -10,8 +10,11 @@ namespace wbl::kmp::detail {
 void axpy(double* y, double a, const double* x, int n) noexcept;
 /// y0 += a0 * x, y1 += a1 * x (one read of x for two targets)
 void axpy2(double* y0, double a0, double* y1, double a1, const double* x, int n) noexcept;
-/// sum x[i] y[i]
+/// sum x[i] y[i] in eight lanes (wbl::linalg::blocked_dot)
 [[nodiscard]] double dot(const double* x, const double* y, int n) noexcept;
+
+// The Cholesky routines below are the firmware's shared ones (wbl/linalg/cholesky.hpp, SumOrder::kBlocked),
+// compiled in dense.cpp beside the kernels above.
 
 /// In-place lower Cholesky A = L L^T (only the lower triangle is read and written). Returns false if a pivot is
 /// not finite or not above rel_tol times its diagonal entry before elimination (rel_tol = 0: plain positivity;
