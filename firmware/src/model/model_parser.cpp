@@ -85,7 +85,9 @@ Status check_records(const std::uint8_t* d, std::size_t off, int count, bool inc
   for (int n = 0; n < count; ++n) {
     const std::size_t r = off + static_cast<std::size_t>(n) * kRec;
     std::size_t bad = 0;
-    if (!all_finite(d, r, I, bad)) return rep.fail(Status::kInvalidArgument, ModelProblem::kNonFinite, name_s, bad, 0, rd_f64(d + bad), n);
+    if (!all_finite(d, r, I, bad)) {
+      return rep.fail(Status::kInvalidArgument, ModelProblem::kNonFinite, name_s, bad, 0, rd_f64(d + bad), n);
+    }
     if (!all_finite(d, r + 8 * I, O, bad)) {
       return rep.fail(Status::kInvalidArgument, ModelProblem::kNonFinite, name_mu, bad, 0, rd_f64(d + bad), n);
     }
@@ -317,7 +319,7 @@ Status check_prior(const std::uint8_t* d, const Reporter& rep) noexcept {
   return Status::kOk;
 }
 
-/// Task metadata ranges (the consistency with the T-KMP span is checked by the caller).
+/// Task metadata ranges (the consistency with the T-KMP span: check_task_consistency).
 Status check_task_values(const std::uint8_t* d, const Reporter& rep) noexcept {
   Status s = range(rd_f64(d + f::kOffTask + 16), 0.0, pl::kMaxTimeSpan, "task.duration", f::kOffTask + 16, -1, rep);
   if (s == Status::kOk) s = ee_position(d, f::kOffPickPosition, "task.pick_position", -1, rep);
@@ -341,18 +343,21 @@ Status check_task_values(const std::uint8_t* d, const Reporter& rep) noexcept {
   return Status::kOk;
 }
 
-}  // namespace
+/// Where the header says the records are: the dimensions and counts it declares and the byte offset of each
+/// reference set (the T-KMP records follow the header, the M-KMP records follow the T-KMP ones).
+struct Layout {
+  int t_in = 0, t_out = 0, t_count = 0;
+  int m_in = 0, m_out = 0, m_count = 0;
+  std::size_t t_off = 0, m_off = 0;
+};
 
-Status parse_model(const std::uint8_t* data, std::size_t size, ModelImage& out, ModelError* err) noexcept {
-  const Reporter rep{err};
-  if (err) *err = ModelError{};
-  if (data == nullptr) return rep.fail(Status::kInvalidArgument, ModelProblem::kNullInput, "data", 0);
-
-  // ---- framing and integrity (frozen preamble + trailing CRC) ------------------------------------------------------
+/// Framing and integrity: the frozen preamble (magic, length, declared file size), the trailing CRC-32 over the
+/// declared size, then the format version.
+Status check_framing(const std::uint8_t* d, std::size_t size, const Reporter& rep) noexcept {
   if (size >= 4) {
     for (std::size_t i = 0; i < 4; ++i) {
-      if (data[i] != f::kMagic[i]) {
-        return rep.fail(Status::kCorrupt, ModelProblem::kBadMagic, "header.magic", i, f::kMagic[i], data[i]);
+      if (d[i] != f::kMagic[i]) {
+        return rep.fail(Status::kCorrupt, ModelProblem::kBadMagic, "header.magic", i, f::kMagic[i], d[i]);
       }
     }
   }
@@ -360,7 +365,7 @@ Status parse_model(const std::uint8_t* data, std::size_t size, ModelImage& out, 
     return rep.fail(Status::kTruncated, ModelProblem::kTruncated, "header.preamble", size,
                     static_cast<double>(f::kPreambleSize), static_cast<double>(size));
   }
-  const std::uint32_t file_size = rd_u32(data + f::kOffFileSize);
+  const std::uint32_t file_size = rd_u32(d + f::kOffFileSize);
   if (file_size < f::kPreambleSize + f::kCrcSize) {
     return rep.fail(Status::kCorrupt, ModelProblem::kBadFileSize, "header.file_size", f::kOffFileSize,
                     static_cast<double>(f::kPreambleSize + f::kCrcSize), file_size);
@@ -369,112 +374,134 @@ Status parse_model(const std::uint8_t* data, std::size_t size, ModelImage& out, 
     return rep.fail(Status::kTruncated, ModelProblem::kTruncated, "file", size, file_size,
                     static_cast<double>(size));
   }
-  const std::uint32_t stored_crc = rd_u32(data + file_size - f::kCrcSize);
-  const std::uint32_t crc = crc32(data, file_size - f::kCrcSize);
+  const std::uint32_t stored_crc = rd_u32(d + file_size - f::kCrcSize);
+  const std::uint32_t crc = crc32(d, file_size - f::kCrcSize);
   if (crc != stored_crc) {
     return rep.fail(Status::kCorrupt, ModelProblem::kBadChecksum, "crc32", file_size - f::kCrcSize, stored_crc, crc);
   }
-  const std::uint16_t version = rd_u16(data + f::kOffVersion);
+  const std::uint16_t version = rd_u16(d + f::kOffVersion);
   if (version != f::kVersion) {
     return rep.fail(Status::kVersionMismatch, ModelProblem::kUnsupportedVersion, "header.format_version",
                     f::kOffVersion, f::kVersion, version);
   }
+  return Status::kOk;
+}
 
-  // ---- version-1 layout -------------------------------------------------------------------------------------------
+/// The version-1 layout (framing already checked, so the declared file size is available): room for the whole
+/// header, reserved fields zero, and the declared file size equal to the one the dimensions and counts imply. Fills
+/// `lay` from the header.
+Status check_layout(const std::uint8_t* d, Layout& lay, const Reporter& rep) noexcept {
+  const std::uint32_t file_size = rd_u32(d + f::kOffFileSize);
   if (file_size < f::kHeaderSize + f::kCrcSize) {
     return rep.fail(Status::kCorrupt, ModelProblem::kBadFileSize, "header.file_size", f::kOffFileSize,
                     static_cast<double>(f::kHeaderSize + f::kCrcSize), file_size);
   }
-  if (rd_u16(data + f::kOffReserved0) != 0) {
+  if (rd_u16(d + f::kOffReserved0) != 0) {
     return rep.fail(Status::kCorrupt, ModelProblem::kReservedNotZero, "header.reserved0", f::kOffReserved0, 0,
-                    rd_u16(data + f::kOffReserved0));
+                    rd_u16(d + f::kOffReserved0));
   }
-  if (rd_u32(data + f::kOffReserved1) != 0) {
+  if (rd_u32(d + f::kOffReserved1) != 0) {
     return rep.fail(Status::kCorrupt, ModelProblem::kReservedNotZero, "header.reserved1", f::kOffReserved1, 0,
-                    rd_u32(data + f::kOffReserved1));
+                    rd_u32(d + f::kOffReserved1));
   }
-  const int t_in = rd_u16(data + f::kOffTkmpInputDim), t_out = rd_u16(data + f::kOffTkmpOutputDim);
-  const int t_count = rd_u16(data + f::kOffTkmpCount);
-  const int m_in = rd_u16(data + f::kOffMkmpInputDim), m_out = rd_u16(data + f::kOffMkmpOutputDim);
-  const int m_count = rd_u16(data + f::kOffMkmpCount);
-  const std::size_t layout = f::file_size(t_in, t_out, t_count, m_in, m_out, m_count);
+  lay.t_in = rd_u16(d + f::kOffTkmpInputDim);
+  lay.t_out = rd_u16(d + f::kOffTkmpOutputDim);
+  lay.t_count = rd_u16(d + f::kOffTkmpCount);
+  lay.m_in = rd_u16(d + f::kOffMkmpInputDim);
+  lay.m_out = rd_u16(d + f::kOffMkmpOutputDim);
+  lay.m_count = rd_u16(d + f::kOffMkmpCount);
+  lay.t_off = f::kHeaderSize;
+  lay.m_off = lay.t_off + 8 * static_cast<std::size_t>(lay.t_count) * f::record_reals(lay.t_in, lay.t_out);
+  const std::size_t layout = f::file_size(lay.t_in, lay.t_out, lay.t_count, lay.m_in, lay.m_out, lay.m_count);
   if (layout != file_size) {
     return rep.fail(Status::kCorrupt, ModelProblem::kBadFileSize, "header.file_size", f::kOffFileSize,
                     static_cast<double>(layout), file_size);
   }
+  return Status::kOk;
+}
 
-  // ---- sizes against this build (config.hpp) ----------------------------------------------------------------------
+/// Sizes against this build (config.hpp): the four dimensions exactly, each count in [1, its capacity].
+Status check_build_sizes(const Layout& lay, const Reporter& rep) noexcept {
   struct DimCheck {
     int found, expected;
     const char* field;
     std::size_t off;
   };
-  const DimCheck dims[4] = {{t_in, kTkmpInputDim, "tkmp.input_dim", f::kOffTkmpInputDim},
-                            {t_out, kTkmpOutputDim, "tkmp.output_dim", f::kOffTkmpOutputDim},
-                            {m_in, kMkmpInputDim, "mkmp.input_dim", f::kOffMkmpInputDim},
-                            {m_out, kMkmpOutputDim, "mkmp.output_dim", f::kOffMkmpOutputDim}};
+  const DimCheck dims[4] = {{lay.t_in, kTkmpInputDim, "tkmp.input_dim", f::kOffTkmpInputDim},
+                            {lay.t_out, kTkmpOutputDim, "tkmp.output_dim", f::kOffTkmpOutputDim},
+                            {lay.m_in, kMkmpInputDim, "mkmp.input_dim", f::kOffMkmpInputDim},
+                            {lay.m_out, kMkmpOutputDim, "mkmp.output_dim", f::kOffMkmpOutputDim}};
   for (const auto& dc : dims) {
     if (dc.found != dc.expected) {
       return rep.fail(Status::kSizeMismatch, ModelProblem::kDimensionMismatch, dc.field, dc.off, dc.expected,
                       dc.found);
     }
   }
-  if (t_count < 1 || t_count > kTkmpReferenceCapacity) {
+  if (lay.t_count < 1 || lay.t_count > kTkmpReferenceCapacity) {
     return rep.fail(Status::kSizeMismatch, ModelProblem::kCountOutOfRange, "tkmp.count", f::kOffTkmpCount,
-                    kTkmpReferenceCapacity, t_count);
+                    kTkmpReferenceCapacity, lay.t_count);
   }
-  if (m_count < 1 || m_count > kMkmpReferenceCapacity) {
+  if (lay.m_count < 1 || lay.m_count > kMkmpReferenceCapacity) {
     return rep.fail(Status::kSizeMismatch, ModelProblem::kCountOutOfRange, "mkmp.count", f::kOffMkmpCount,
-                    kMkmpReferenceCapacity, m_count);
+                    kMkmpReferenceCapacity, lay.m_count);
   }
+  return Status::kOk;
+}
 
-  // ---- values -----------------------------------------------------------------------------------------------------
+/// The six hyper-parameters (T-KMP then M-KMP: length scale, lambda1, lambda2): finite, > 0, lambdas in their
+/// plausible range. The length scales' range depends on the inputs: check_tkmp_values / check_mkmp_values.
+Status check_hyper_params(const std::uint8_t* d, const Reporter& rep) noexcept {
   std::size_t bad = 0;
-  if (!all_finite(data, f::kOffTkmpHyper, 6, bad)) {
-    return rep.fail(Status::kInvalidArgument, ModelProblem::kNonFinite, "hyper", bad, 0, rd_f64(data + bad));
+  if (!all_finite(d, f::kOffTkmpHyper, 6, bad)) {
+    return rep.fail(Status::kInvalidArgument, ModelProblem::kNonFinite, "hyper", bad, 0, rd_f64(d + bad));
   }
   static constexpr const char* kHyperFields[6] = {"tkmp.hyper.length_scale", "tkmp.hyper.lambda1",
                                                    "tkmp.hyper.lambda2",      "mkmp.hyper.length_scale",
                                                    "mkmp.hyper.lambda1",      "mkmp.hyper.lambda2"};
   for (std::size_t i = 0; i < 6; ++i) {
     const std::size_t off = f::kOffTkmpHyper + 8 * i;
-    const double v = rd_f64(data + off);
+    const double v = rd_f64(d + off);
     if (!(v > 0.0)) {
       return rep.fail(Status::kInvalidArgument, ModelProblem::kBadHyperParameter, kHyperFields[i], off, 0, v);
     }
-    // Lambdas here; the length scales after the records (their range depends on the inputs).
     if (i % 3 != 0 && !plausible::in_range(v, plausible::kMinLambda, plausible::kMaxLambda)) {
       return rep.fail(Status::kInvalidArgument, ModelProblem::kBadHyperParameter, kHyperFields[i], off,
                       v < plausible::kMinLambda ? plausible::kMinLambda : plausible::kMaxLambda, v);
     }
   }
-  if (!all_finite(data, f::kOffPriorOffset, 12, bad)) {
-    return rep.fail(Status::kInvalidArgument, ModelProblem::kNonFinite, "mkmp.prior", bad, 0, rd_f64(data + bad));
-  }
-  if (!all_finite(data, f::kOffTask, (f::kHeaderSize - f::kOffTask) / 8, bad)) {
-    return rep.fail(Status::kInvalidArgument, ModelProblem::kNonFinite, "task", bad, 0, rd_f64(data + bad));
-  }
-  const std::size_t t_off = f::kHeaderSize;
-  const std::size_t m_off = t_off + 8 * static_cast<std::size_t>(t_count) * f::record_reals(t_in, t_out);
-  Status s = check_records<kTkmpInputDim, kTkmpOutputDim>(data, t_off, t_count, true, "tkmp.s", "tkmp.mu",
-                                                          "tkmp.sigma", rep);
-  if (s != Status::kOk) return s;
-  s = check_records<kMkmpInputDim, kMkmpOutputDim>(data, m_off, m_count, false, "mkmp.s", "mkmp.mu", "mkmp.sigma",
-                                                   rep);
-  if (s != Status::kOk) return s;
-  s = check_tkmp_values(data, t_off, t_count, rep);
-  if (s != Status::kOk) return s;
-  s = check_mkmp_values(data, m_off, m_count, rep);
-  if (s != Status::kOk) return s;
-  s = check_prior(data, rep);
-  if (s != Status::kOk) return s;
+  return Status::kOk;
+}
 
-  // Task metadata must describe this reference: pick before place, both inside the T-KMP span.
-  const double t_first = rd_f64(data + t_off);
-  const double t_last = rd_f64(data + t_off + 8 * static_cast<std::size_t>(t_count - 1) *
-                                                  f::record_reals(t_in, t_out));
-  const double t_pick = rd_f64(data + f::kOffTask), t_place = rd_f64(data + f::kOffTask + 8);
-  const double duration = rd_f64(data + f::kOffTask + 16);
+/// The rest of the header's reals, the M-KMP prior then the task metadata, are finite (their ranges: check_prior,
+/// check_task_values).
+Status check_prior_and_task_finite(const std::uint8_t* d, const Reporter& rep) noexcept {
+  std::size_t bad = 0;
+  if (!all_finite(d, f::kOffPriorOffset, 12, bad)) {
+    return rep.fail(Status::kInvalidArgument, ModelProblem::kNonFinite, "mkmp.prior", bad, 0, rd_f64(d + bad));
+  }
+  if (!all_finite(d, f::kOffTask, (f::kHeaderSize - f::kOffTask) / 8, bad)) {
+    return rep.fail(Status::kInvalidArgument, ModelProblem::kNonFinite, "task", bad, 0, rd_f64(d + bad));
+  }
+  return Status::kOk;
+}
+
+/// The records of both reference sets, T-KMP (times strictly increasing) then M-KMP: finite, valid covariances.
+Status check_reference_records(const std::uint8_t* d, const Layout& lay, const Reporter& rep) noexcept {
+  const Status s = check_records<kTkmpInputDim, kTkmpOutputDim>(d, lay.t_off, lay.t_count, true, "tkmp.s", "tkmp.mu",
+                                                                "tkmp.sigma", rep);
+  if (s != Status::kOk) return s;
+  return check_records<kMkmpInputDim, kMkmpOutputDim>(d, lay.m_off, lay.m_count, false, "mkmp.s", "mkmp.mu",
+                                                      "mkmp.sigma", rep);
+}
+
+/// Task metadata must describe this reference: pick before place, both inside the T-KMP span; a positive duration;
+/// at least one demonstration.
+Status check_task_consistency(const std::uint8_t* d, const Layout& lay, const Reporter& rep) noexcept {
+  const double t_first = rd_f64(d + lay.t_off);
+  const double t_last = rd_f64(d + lay.t_off + 8 * static_cast<std::size_t>(lay.t_count - 1) *
+                                                   f::record_reals(lay.t_in, lay.t_out));
+  const double t_pick = rd_f64(d + f::kOffTask), t_place = rd_f64(d + f::kOffTask + 8);
+  const double duration = rd_f64(d + f::kOffTask + 16);
   if (!(t_pick >= t_first && t_pick <= t_last)) {
     return rep.fail(Status::kInvalidArgument, ModelProblem::kBadMetadata, "task.t_pick", f::kOffTask, t_first, t_pick);
   }
@@ -486,40 +513,65 @@ Status parse_model(const std::uint8_t* data, std::size_t size, ModelImage& out, 
     return rep.fail(Status::kInvalidArgument, ModelProblem::kBadMetadata, "task.duration", f::kOffTask + 16, 0,
                     duration);
   }
-  if (rd_u32(data + f::kOffDemoCount) < 1) {
+  if (rd_u32(d + f::kOffDemoCount) < 1) {
     return rep.fail(Status::kInvalidArgument, ModelProblem::kBadMetadata, "task.demo_count", f::kOffDemoCount, 1, 0);
   }
-  s = check_task_values(data, rep);
-  if (s != Status::kOk) return s;
+  return Status::kOk;
+}
 
-  // ---- everything is valid: decode into `out` ---------------------------------------------------------------------
-  auto hyper = [&](std::size_t off) {
-    kmp::KmpHyperParams h;
-    h.length_scale = rd_f64(data + off);
-    h.lambda1 = rd_f64(data + off + 8);
-    h.lambda2 = rd_f64(data + off + 16);
-    return h;
-  };
-  out.tkmp_hyper = hyper(f::kOffTkmpHyper);
-  out.mkmp_hyper = hyper(f::kOffMkmpHyper);
-  decode_records(data, t_off, t_count, out.tkmp);
-  decode_records(data, m_off, m_count, out.mkmp);
-  out.mkmp_prior.offset = rd_vec3(data + f::kOffPriorOffset);
+kmp::KmpHyperParams decode_hyper(const std::uint8_t* p) noexcept {
+  kmp::KmpHyperParams h;
+  h.length_scale = rd_f64(p);
+  h.lambda1 = rd_f64(p + 8);
+  h.lambda2 = rd_f64(p + 16);
+  return h;
+}
+
+/// Decodes a fully validated file into `out`.
+void decode_image(const std::uint8_t* d, const Layout& lay, ModelImage& out) noexcept {
+  out.tkmp_hyper = decode_hyper(d + f::kOffTkmpHyper);
+  out.mkmp_hyper = decode_hyper(d + f::kOffMkmpHyper);
+  decode_records(d, lay.t_off, lay.t_count, out.tkmp);
+  decode_records(d, lay.m_off, lay.m_count, out.mkmp);
+  out.mkmp_prior.offset = rd_vec3(d + f::kOffPriorOffset);
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) out.mkmp_prior.gain(r, c) = rd_f64(data + f::kOffPriorGain + 8 * (3 * r + c));
+    for (int c = 0; c < 3; ++c) out.mkmp_prior.gain(r, c) = rd_f64(d + f::kOffPriorGain + 8 * (3 * r + c));
   }
   TaskMetadata& tm = out.task;
-  tm.t_pick = t_pick;
-  tm.t_place = t_place;
-  tm.duration = duration;
-  tm.pick_position = rd_vec3(data + f::kOffPickPosition);
-  tm.place_position = rd_vec3(data + f::kOffPlacePosition);
-  tm.contact_velocity = rd_vec3(data + f::kOffContactVelocity);
-  tm.base_at_pick = rd_vec3(data + f::kOffBaseAtPick);
-  tm.base_at_place = rd_vec3(data + f::kOffBaseAtPlace);
-  tm.arm_mount_x = rd_f64(data + f::kOffArmMountX);
-  tm.demo_count = rd_u32(data + f::kOffDemoCount);
-  tm.gmm_components = rd_u32(data + f::kOffGmmComponents);
+  tm.t_pick = rd_f64(d + f::kOffTask);
+  tm.t_place = rd_f64(d + f::kOffTask + 8);
+  tm.duration = rd_f64(d + f::kOffTask + 16);
+  tm.pick_position = rd_vec3(d + f::kOffPickPosition);
+  tm.place_position = rd_vec3(d + f::kOffPlacePosition);
+  tm.contact_velocity = rd_vec3(d + f::kOffContactVelocity);
+  tm.base_at_pick = rd_vec3(d + f::kOffBaseAtPick);
+  tm.base_at_place = rd_vec3(d + f::kOffBaseAtPlace);
+  tm.arm_mount_x = rd_f64(d + f::kOffArmMountX);
+  tm.demo_count = rd_u32(d + f::kOffDemoCount);
+  tm.gmm_components = rd_u32(d + f::kOffGmmComponents);
+}
+
+}  // namespace
+
+Status parse_model(const std::uint8_t* data, std::size_t size, ModelImage& out, ModelError* err) noexcept {
+  const Reporter rep{err};
+  if (err) *err = ModelError{};
+  if (data == nullptr) return rep.fail(Status::kInvalidArgument, ModelProblem::kNullInput, "data", 0);
+  // Every step validates straight from the bytes and reports the first failure; `out` is written only after all pass.
+  Layout layout;
+  Status s = check_framing(data, size, rep);
+  if (s == Status::kOk) s = check_layout(data, layout, rep);
+  if (s == Status::kOk) s = check_build_sizes(layout, rep);
+  if (s == Status::kOk) s = check_hyper_params(data, rep);
+  if (s == Status::kOk) s = check_prior_and_task_finite(data, rep);
+  if (s == Status::kOk) s = check_reference_records(data, layout, rep);
+  if (s == Status::kOk) s = check_tkmp_values(data, layout.t_off, layout.t_count, rep);
+  if (s == Status::kOk) s = check_mkmp_values(data, layout.m_off, layout.m_count, rep);
+  if (s == Status::kOk) s = check_prior(data, rep);
+  if (s == Status::kOk) s = check_task_consistency(data, layout, rep);
+  if (s == Status::kOk) s = check_task_values(data, rep);
+  if (s != Status::kOk) return s;
+  decode_image(data, layout, out);
   return Status::kOk;
 }
 
