@@ -44,7 +44,9 @@
 /// so no __cxa_atexit). No heap, no exceptions; not thread-safe (call from one thread, e.g. the control tick).
 /// When lambda2 == lambda1 (the paper's setting) the covariance shares the mean's system; otherwise a second
 /// system is maintained and every insertion costs twice as much.
+#include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include <Eigen/Core>
@@ -180,6 +182,31 @@ class Kmp {
     std::array<std::array<double, static_cast<std::size_t>(kViaRows) * kViaRows>, 2> schur;  ///< LLT of S
   };
 
+  /// apply()'s scratch: the new active list (Schur order) and the scratch slots its edits filled.
+  struct PendingUpdate {
+    std::array<int, ViaCapacity + kKmpMaxViaEditsPerUpdate> list;
+    int n_list;
+    std::array<bool, kSlots> taken;  ///< slots referenced by the committed state or filled by an edit
+    std::array<int, kKmpMaxViaEditsPerUpdate> edit_slot;  ///< slot filled by edit e (-1: kRemove)
+    std::array<int, kKmpMaxViaEditsPerUpdate> new_slot;   ///< filled slots, in edit order
+    int n_new;
+    /// Filled slots still in the list (not replaced by a later edit of the same call): they need F columns.
+    std::array<int, kKmpMaxViaEditsPerUpdate> live_slot;
+    std::array<const SlotData*, kKmpMaxViaEditsPerUpdate> live_data;
+    int n_live;
+
+    [[nodiscard]] bool listed(int slot) const noexcept {
+      return std::find(list.begin(), list.begin() + n_list, slot) != list.begin() + n_list;
+    }
+    void erase(int pos) noexcept {
+      for (int k = pos; k + 1 < n_list; ++k) {
+        list[static_cast<std::size_t>(k)] = list[static_cast<std::size_t>(k) + 1];
+      }
+      --n_list;
+    }
+  };
+  using ViaSolution = std::array<double, kViaRows>;  ///< alpha_via, compact rows in Schur order
+
   [[nodiscard]] KernelScalars scalars(double d) const noexcept;
   [[nodiscard]] double sq_dist(const Input& a, const Input& b) const noexcept;
   [[nodiscard]] OutputCov kext(const Input& a, const Input& b) const noexcept;
@@ -204,6 +231,38 @@ class Kmp {
   /// Assembles and factorises S for the slot list into sys.schur[buf]; false if not PD.
   [[nodiscard]] bool factor_schur(System& sys, const int* list, int n, int buf) noexcept;
   [[nodiscard]] int slot_of(ViaId id) const noexcept;
+
+  // init() steps: validation touches nothing; the rest replaces the model.
+  [[nodiscard]] static Status validate_config(const Config& config) noexcept;
+  [[nodiscard]] static Status validate_reference(const Config& config, const Reference& reference,
+                                                 const Prior& prior) noexcept;
+  /// Sizes, kernel constants, prior, reference inputs and residual targets y = mu - f0(s).
+  void store_reference(const Config& config, const Reference& reference, const Prior& prior) noexcept;
+  /// Time input: whether the reference inputs lie on a uniform grid (to 1e-12 of the span), and its step.
+  void detect_uniform_grid(const Reference& reference) noexcept;
+  /// Assembles A = K + lambda Sigma, factorises it, solves alpha0 (solve_alpha0) and stores L^-1; false if not PD.
+  [[nodiscard]] bool build_system(System& sys, double lambda, const Reference& reference, bool solve_alpha0) noexcept;
+  /// Weights of the reference alone (no via-point) into alpha_[buf].
+  void load_reference_weights(int buf) noexcept;
+
+  // apply() steps, in order; all but commit_update() write only scratch (spare slots, the inactive buffers).
+  [[nodiscard]] Status validate_edits(const Edit* edits, int count) const noexcept;
+  /// Removes / replaces / upserts into a copy of the active list; new via-points go into free scratch slots.
+  [[nodiscard]] Status build_active_list(const Edit* edits, int count, PendingUpdate& up) noexcept;
+  /// Position in up.list of the committed via-point `id`, -1 if stale or already removed by this call.
+  [[nodiscard]] int find_listed(const PendingUpdate& up, ViaId id) const noexcept;
+  /// Position in up.list of the via-point nearest s within via_replace_tolerance, -1 if none.
+  [[nodiscard]] int find_listed_near(const PendingUpdate& up, const Input& s) const noexcept;
+  void collect_live_slots(PendingUpdate& up) const noexcept;
+  /// F columns of the live new slots and their cross blocks with every listed slot (and B^T alpha0 on system 0).
+  void compute_new_blocks(System& sys, bool base_system, const PendingUpdate& up) noexcept;
+  /// alpha_via = S^-1 (y_via - B^T alpha0) with the factor in sys_[0].schur[buf].
+  void solve_via_weights(const PendingUpdate& up, int buf, ViaSolution& x) const noexcept;
+  /// alpha_[buf] = [alpha0 - L^-T (F alpha_via) | alpha_via expanded to O rows per slot].
+  void store_weights(const PendingUpdate& up, const ViaSolution& x, int buf) noexcept;
+  /// Hands out the new ids, installs the list and switches to buffer buf.
+  void commit_update(const PendingUpdate& up, int count, ViaId* ids_out, int buf) noexcept;
+
   [[nodiscard]] Output mean_unclamped(const Input& s) const noexcept;
   [[nodiscard]] const System& cov_system() const noexcept { return separate_cov_ ? sys_[1] : sys_[0]; }
 

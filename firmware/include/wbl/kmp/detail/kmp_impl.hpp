@@ -112,6 +112,27 @@ void WBL_KMP::window(const Input& s, int& lo, int& hi) const noexcept {
 
 WBL_KMP_TEMPLATE
 Status WBL_KMP::init(const Config& config, const Reference& reference, const Prior& prior) noexcept {
+  const Status config_status = validate_config(config);
+  if (config_status != Status::kOk) return config_status;
+  const Status reference_status = validate_reference(config, reference, prior);
+  if (reference_status != Status::kOk) return reference_status;
+  // Everything validated: from here on the previous model is replaced.
+  initialized_ = false;
+  store_reference(config, reference, prior);
+  if (!build_system(sys_[0], config.hyper.lambda1, reference, true)) return Status::kNotPositiveDefinite;
+  if (separate_cov_ && !build_system(sys_[1], config.hyper.lambda2, reference, false)) {
+    return Status::kNotPositiveDefinite;
+  }
+  cur_ = 0;
+  load_reference_weights(0);
+  n_active_ = 0;
+  for (auto& sl : slots_) sl.id = kNoVia;
+  initialized_ = true;
+  return Status::kOk;
+}
+
+WBL_KMP_TEMPLATE
+Status WBL_KMP::validate_config(const Config& config) noexcept {
   using kmp_detail::positive_finite;
   const KmpHyperParams& h = config.hyper;
   if (!positive_finite(h.length_scale) || !positive_finite(h.lambda1) || !positive_finite(h.lambda2) ||
@@ -129,6 +150,11 @@ Status WBL_KMP::init(const Config& config, const Reference& reference, const Pri
       config.derivative_kernel != DerivativeKernel::kFiniteDifference) {
     return Status::kInvalidConfig;
   }
+  return Status::kOk;
+}
+
+WBL_KMP_TEMPLATE
+Status WBL_KMP::validate_reference(const Config& config, const Reference& reference, const Prior& prior) noexcept {
   const int count = reference.count;
   if (count < 1 || count > R) return Status::kSizeMismatch;
   if (!kmp_detail::all_finite(prior.offset) || !kmp_detail::all_finite(prior.gain)) return Status::kInvalidArgument;
@@ -150,12 +176,15 @@ Status WBL_KMP::init(const Config& config, const Reference& reference, const Pri
         }
     if (!kmp_detail::small_spd<O>(p.sigma, O)) return Status::kNotPositiveDefinite;
   }
+  return Status::kOk;
+}
 
-  // Everything validated: from here on the previous model is replaced.
-  initialized_ = false;
+WBL_KMP_TEMPLATE
+void WBL_KMP::store_reference(const Config& config, const Reference& reference, const Prior& prior) noexcept {
+  const KmpHyperParams& h = config.hyper;
   config_ = config;
-  count_ = count;
-  n_ = count * O;
+  count_ = reference.count;
+  n_ = count_ * O;
   const double l = h.length_scale;
   inv_l2_ = 1.0 / (l * l);
   inv_2l2_ = 0.5 * inv_l2_;
@@ -164,9 +193,24 @@ Status WBL_KMP::init(const Config& config, const Reference& reference, const Pri
   separate_cov_ = h.lambda2 != h.lambda1;
   in_min_ = reference.points[0].s;
   in_max_ = reference.points[0].s;
+  detect_uniform_grid(reference);
+  for (int i = 0; i < count_; ++i) {
+    const auto& p = reference.points[static_cast<std::size_t>(i)];
+    s_[static_cast<std::size_t>(i)] = p.s;
+    t_[static_cast<std::size_t>(i)] = p.s.coeff(0);
+    in_min_ = in_min_.cwiseMin(p.s);
+    in_max_ = in_max_.cwiseMax(p.s);
+    const Output y = p.mu - prior_at(p.s);
+    for (int r = 0; r < O; ++r) y_[static_cast<std::size_t>(i) * O + r] = y.coeff(r);
+  }
+}
+
+WBL_KMP_TEMPLATE
+void WBL_KMP::detect_uniform_grid(const Reference& reference) noexcept {
   uniform_ = false;
   if constexpr (I == 1) {
     // Uniform grid (to 1e-12 of the span): the query can replace per-point exps by a recurrence.
+    const int count = reference.count;
     if (count >= 3) {
       const double t0 = reference.points[0].s.coeff(0);
       const double span = reference.points[static_cast<std::size_t>(count) - 1].s.coeff(0) - t0;
@@ -177,49 +221,40 @@ Status WBL_KMP::init(const Config& config, const Reference& reference, const Pri
                    1e-12 * std::max(1.0, std::abs(span));
     }
   }
-  for (int i = 0; i < count; ++i) {
-    const auto& p = reference.points[static_cast<std::size_t>(i)];
-    s_[static_cast<std::size_t>(i)] = p.s;
-    t_[static_cast<std::size_t>(i)] = p.s.coeff(0);
-    in_min_ = in_min_.cwiseMin(p.s);
-    in_max_ = in_max_.cwiseMax(p.s);
-    const Output y = p.mu - prior_at(p.s);
-    for (int r = 0; r < O; ++r) y_[static_cast<std::size_t>(i) * O + r] = y.coeff(r);
-  }
+}
 
-  const int n_sys = separate_cov_ ? 2 : 1;
-  for (int si = 0; si < n_sys; ++si) {
-    System& sys = sys_[static_cast<std::size_t>(si)];
-    sys.lambda = si == 0 ? h.lambda1 : h.lambda2;
-    double* a = sys.linv.data();
-    // Lower triangle of A = K + lambda Sigma, block by block; blocks beyond the cutoff are exact zeros.
-    for (int j = 0; j < count; ++j) {
-      for (int i = j; i < count; ++i) {
-        const Input& si_ = s_[static_cast<std::size_t>(i)];
-        const Input& sj_ = s_[static_cast<std::size_t>(j)];
-        const bool far = sq_dist(si_, sj_) > cutoff_ * cutoff_;
-        OutputCov blk = far ? OutputCov::Zero() : kext(si_, sj_);
-        if (i == j) blk += sys.lambda * reference.points[static_cast<std::size_t>(i)].sigma;
-        for (int c = 0; c < O; ++c)
-          for (int r = 0; r < O; ++r)
-            a[static_cast<std::size_t>(j * O + c) * kSysDim + static_cast<std::size_t>(i * O + r)] = blk.coeff(r, c);
-      }
+WBL_KMP_TEMPLATE
+bool WBL_KMP::build_system(System& sys, double lambda, const Reference& reference, bool solve_alpha0) noexcept {
+  sys.lambda = lambda;
+  double* a = sys.linv.data();
+  // Lower triangle of A = K + lambda Sigma, block by block; blocks beyond the cutoff are exact zeros.
+  for (int j = 0; j < count_; ++j) {
+    for (int i = j; i < count_; ++i) {
+      const Input& si_ = s_[static_cast<std::size_t>(i)];
+      const Input& sj_ = s_[static_cast<std::size_t>(j)];
+      const bool far = sq_dist(si_, sj_) > cutoff_ * cutoff_;
+      OutputCov blk = far ? OutputCov::Zero() : kext(si_, sj_);
+      if (i == j) blk += sys.lambda * reference.points[static_cast<std::size_t>(i)].sigma;
+      for (int c = 0; c < O; ++c)
+        for (int r = 0; r < O; ++r)
+          a[static_cast<std::size_t>(j * O + c) * kSysDim + static_cast<std::size_t>(i * O + r)] = blk.coeff(r, c);
     }
-    if (!detail::cholesky_lower(a, n_, kSysDim)) return Status::kNotPositiveDefinite;
-    if (si == 0) {
-      // alpha0 by substitution with the factor (backward stable), before the factor is inverted.
-      for (int k = 0; k < n_; ++k) alpha0_[static_cast<std::size_t>(k)] = y_[static_cast<std::size_t>(k)];
-      detail::forward_subst(a, n_, kSysDim, alpha0_.data());
-      detail::backward_subst_t(a, n_, kSysDim, alpha0_.data());
-    }
-    detail::invert_lower(a, n_, kSysDim);
   }
-  cur_ = 0;
-  for (int k = 0; k < n_; ++k) alpha_[0][static_cast<std::size_t>(k)] = alpha0_[static_cast<std::size_t>(k)];
-  n_active_ = 0;
-  for (auto& sl : slots_) sl.id = kNoVia;
-  initialized_ = true;
-  return Status::kOk;
+  if (!detail::cholesky_lower(a, n_, kSysDim)) return false;
+  if (solve_alpha0) {
+    // alpha0 by substitution with the factor (backward stable), before the factor is inverted.
+    for (int k = 0; k < n_; ++k) alpha0_[static_cast<std::size_t>(k)] = y_[static_cast<std::size_t>(k)];
+    detail::forward_subst(a, n_, kSysDim, alpha0_.data());
+    detail::backward_subst_t(a, n_, kSysDim, alpha0_.data());
+  }
+  detail::invert_lower(a, n_, kSysDim);
+  return true;
+}
+
+WBL_KMP_TEMPLATE
+void WBL_KMP::load_reference_weights(int buf) noexcept {
+  double* alpha = alpha_[static_cast<std::size_t>(buf)].data();
+  for (int k = 0; k < n_; ++k) alpha[k] = alpha0_[static_cast<std::size_t>(k)];
 }
 
 // ---- queries ---------------------------------------------------------------------------------------------------
@@ -564,6 +599,36 @@ int WBL_KMP::slot_of(ViaId id) const noexcept {
 WBL_KMP_TEMPLATE
 Status WBL_KMP::apply(const Edit* edits, int count, ViaId* ids_out) noexcept {
   if (!initialized_) return Status::kNotInitialized;
+  const Status valid = validate_edits(edits, count);
+  if (valid != Status::kOk) return valid;
+  // New active list on scratch; new via-points go into slots the committed state does not reference.
+  PendingUpdate up{};
+  const Status built = build_active_list(edits, count, up);
+  if (built != Status::kOk) return built;
+  const int nxt = 1 - cur_;
+  if (up.n_list > 0) {
+    // Per system: F columns and cross blocks of the new slots, then the Schur complement into the inactive factor.
+    collect_live_slots(up);
+    const int n_sys = separate_cov_ ? 2 : 1;
+    for (int si = 0; si < n_sys; ++si) {
+      System& sys = sys_[static_cast<std::size_t>(si)];
+      compute_new_blocks(sys, si == 0, up);
+      if (!factor_schur(sys, up.list.data(), up.n_list, nxt)) return Status::kNotPositiveDefinite;
+    }
+    // alpha_via = S^-1 (y_via - B^T alpha0), alpha_ref = alpha0 - L^-T (F alpha_via).
+    ViaSolution x{};
+    solve_via_weights(up, nxt, x);
+    store_weights(up, x, nxt);
+  } else {
+    load_reference_weights(nxt);
+  }
+  // Commit: the first write to the committed state.
+  commit_update(up, count, ids_out, nxt);
+  return Status::kOk;
+}
+
+WBL_KMP_TEMPLATE
+Status WBL_KMP::validate_edits(const Edit* edits, int count) const noexcept {
   if (edits == nullptr || count < 1 || count > kKmpMaxViaEditsPerUpdate) return Status::kInvalidArgument;
   for (int e = 0; e < count; ++e) {
     if (edits[e].kind == ViaEditKind::kRemove) continue;
@@ -571,138 +636,153 @@ Status WBL_KMP::apply(const Edit* edits, int count, ViaId* ids_out) noexcept {
     const Status st = validate_via(edits[e].via);
     if (st != Status::kOk) return st;
   }
-  // New active list on scratch; new via-points go into slots the committed state does not reference.
-  std::array<int, V + kKmpMaxViaEditsPerUpdate> list{};
-  int n_list = n_active_;
-  for (int k = 0; k < n_active_; ++k) list[static_cast<std::size_t>(k)] = active_[static_cast<std::size_t>(k)];
-  std::array<bool, kSlots> taken{};
-  for (int k = 0; k < n_active_; ++k) taken[static_cast<std::size_t>(active_[static_cast<std::size_t>(k)])] = true;
-  std::array<int, kKmpMaxViaEditsPerUpdate> new_slot{};
-  std::array<int, kKmpMaxViaEditsPerUpdate> edit_slot{};
-  int n_new = 0;
-  auto erase_at = [&list, &n_list](int pos) {
-    for (int k = pos; k + 1 < n_list; ++k) list[static_cast<std::size_t>(k)] = list[static_cast<std::size_t>(k) + 1];
-    --n_list;
-  };
-  auto find_committed = [&](ViaId id) {
-    const int slot = slot_of(id);
-    for (int k = 0; k < n_list; ++k)
-      if (slot >= 0 && list[static_cast<std::size_t>(k)] == slot) return k;
-    return -1;
-  };
+  return Status::kOk;
+}
+
+WBL_KMP_TEMPLATE
+Status WBL_KMP::build_active_list(const Edit* edits, int count, PendingUpdate& up) noexcept {
+  up.n_list = n_active_;
+  for (int k = 0; k < n_active_; ++k) up.list[static_cast<std::size_t>(k)] = active_[static_cast<std::size_t>(k)];
+  for (int k = 0; k < n_active_; ++k) up.taken[static_cast<std::size_t>(active_[static_cast<std::size_t>(k)])] = true;
+  up.n_new = 0;
   for (int e = 0; e < count; ++e) {
     const Edit& ed = edits[e];
-    edit_slot[static_cast<std::size_t>(e)] = -1;
+    up.edit_slot[static_cast<std::size_t>(e)] = -1;
     if (ed.kind == ViaEditKind::kRemove || ed.kind == ViaEditKind::kReplace) {
-      const int pos = find_committed(ed.target);
+      const int pos = find_listed(up, ed.target);
       if (pos < 0) return Status::kNotFound;
-      erase_at(pos);
+      up.erase(pos);
       if (ed.kind == ViaEditKind::kRemove) continue;
     } else {
       // kUpsert: replace the nearest via-point within the tolerance (committed or added by an earlier edit).
-      int best = -1;
-      double best_d2 = config_.via_replace_tolerance * config_.via_replace_tolerance;
-      for (int k = 0; k < n_list; ++k) {
-        const double d2 = sq_dist(slots_[static_cast<std::size_t>(list[static_cast<std::size_t>(k)])].s, ed.via.s);
-        if (d2 <= best_d2) {
-          best_d2 = d2;
-          best = k;
-        }
-      }
-      if (best >= 0) erase_at(best);
+      const int near = find_listed_near(up, ed.via.s);
+      if (near >= 0) up.erase(near);
     }
-    if (n_list >= V) return Status::kCapacityExceeded;
+    if (up.n_list >= V) return Status::kCapacityExceeded;
     int f = 0;
-    while (taken[static_cast<std::size_t>(f)]) ++f;  // terminates: <= V committed + <= kMaxEdits added < kSlots
-    taken[static_cast<std::size_t>(f)] = true;
+    while (up.taken[static_cast<std::size_t>(f)]) ++f;  // terminates: <= V committed + <= kMaxEdits added < kSlots
+    up.taken[static_cast<std::size_t>(f)] = true;
     fill_slot(slots_[static_cast<std::size_t>(f)], ed.via);
-    list[static_cast<std::size_t>(n_list++)] = f;
-    new_slot[static_cast<std::size_t>(n_new++)] = f;
-    edit_slot[static_cast<std::size_t>(e)] = f;
+    up.list[static_cast<std::size_t>(up.n_list++)] = f;
+    up.new_slot[static_cast<std::size_t>(up.n_new++)] = f;
+    up.edit_slot[static_cast<std::size_t>(e)] = f;
   }
-  const int nxt = 1 - cur_;
-  double* alpha_next = alpha_[static_cast<std::size_t>(nxt)].data();
+  return Status::kOk;
+}
+
+WBL_KMP_TEMPLATE
+int WBL_KMP::find_listed(const PendingUpdate& up, ViaId id) const noexcept {
+  const int slot = slot_of(id);
+  if (slot < 0) return -1;
+  for (int k = 0; k < up.n_list; ++k)
+    if (up.list[static_cast<std::size_t>(k)] == slot) return k;
+  return -1;
+}
+
+WBL_KMP_TEMPLATE
+int WBL_KMP::find_listed_near(const PendingUpdate& up, const Input& s) const noexcept {
+  int best = -1;
+  double best_d2 = config_.via_replace_tolerance * config_.via_replace_tolerance;
+  for (int k = 0; k < up.n_list; ++k) {
+    const double d2 = sq_dist(slots_[static_cast<std::size_t>(up.list[static_cast<std::size_t>(k)])].s, s);
+    if (d2 <= best_d2) {
+      best_d2 = d2;
+      best = k;
+    }
+  }
+  return best;
+}
+
+WBL_KMP_TEMPLATE
+void WBL_KMP::collect_live_slots(PendingUpdate& up) const noexcept {
   // New slots that an earlier edit of this call already replaced are not in the list: drop them.
-  std::array<const SlotData*, kKmpMaxViaEditsPerUpdate> nd{};
-  std::array<int, kKmpMaxViaEditsPerUpdate> ns{};
-  int n_live = 0;
-  for (int t = 0; t < n_new; ++t) {
-    const int f = new_slot[static_cast<std::size_t>(t)];
-    if (std::find(list.begin(), list.begin() + n_list, f) == list.begin() + n_list) continue;
-    nd[static_cast<std::size_t>(n_live)] = &slots_[static_cast<std::size_t>(f)];
-    ns[static_cast<std::size_t>(n_live++)] = f;
+  up.n_live = 0;
+  for (int t = 0; t < up.n_new; ++t) {
+    const int f = up.new_slot[static_cast<std::size_t>(t)];
+    if (!up.listed(f)) continue;
+    up.live_data[static_cast<std::size_t>(up.n_live)] = &slots_[static_cast<std::size_t>(f)];
+    up.live_slot[static_cast<std::size_t>(up.n_live++)] = f;
   }
-  if (n_list > 0) {
-    const int n_sys = separate_cov_ ? 2 : 1;
-    for (int si = 0; si < n_sys; ++si) {
-      System& sys = sys_[static_cast<std::size_t>(si)];
-      std::array<double*, kKmpMaxViaEditsPerUpdate> outs{};
-      for (int t = 0; t < n_live; ++t) outs[static_cast<std::size_t>(t)] = f_col(sys, ns[static_cast<std::size_t>(t)], 0);
-      if (n_live > 0) mul_linv_b(sys, nd.data(), outs.data(), n_live);
-      for (int t = 0; t < n_live; ++t) {
-        const int a = ns[static_cast<std::size_t>(t)];
-        const SlotData& sa = slots_[static_cast<std::size_t>(a)];
-        if (si == 0) bt_times(sa, alpha0_.data(), 1, b_alpha0_.data() + static_cast<std::size_t>(a) * O, O);
-        for (int k = 0; k < n_list; ++k) {
-          const int b = list[static_cast<std::size_t>(k)];
-          const SlotData& sb = slots_[static_cast<std::size_t>(b)];
-          double* ab = cross_block(sys, a, b);
-          const int f0 = std::max(sa.first, sb.first);
-          for (int cj = 0; cj < sb.m; ++cj)
-            for (int ci = 0; ci < sa.m; ++ci)
-              ab[static_cast<std::size_t>(cj) * O + ci] =
-                  detail::dot(f_col(sys, a, ci) + f0, f_col(sys, b, cj) + f0, n_ - f0);
-          if (b != a) {
-            double* ba = cross_block(sys, b, a);
-            for (int cj = 0; cj < sb.m; ++cj)
-              for (int ci = 0; ci < sa.m; ++ci)
-                ba[static_cast<std::size_t>(ci) * O + cj] = ab[static_cast<std::size_t>(cj) * O + ci];
-          }
-        }
-      }
-      if (!factor_schur(sys, list.data(), n_list, nxt)) return Status::kNotPositiveDefinite;
-    }
-    // alpha_via = S^-1 (y_via - B^T alpha0), alpha_ref = alpha0 - L^-T (F alpha_via).
-    std::array<double, kViaRows> x{};
-    int m_total = 0;
-    for (int k = 0; k < n_list; ++k) {
-      const SlotData& sl = slots_[static_cast<std::size_t>(list[static_cast<std::size_t>(k)])];
-      for (int ci = 0; ci < sl.m; ++ci)
-        x[static_cast<std::size_t>(m_total + ci)] =
-            sl.y.coeff(sl.obs[static_cast<std::size_t>(ci)]) -
-            b_alpha0_[static_cast<std::size_t>(list[static_cast<std::size_t>(k)]) * O + static_cast<std::size_t>(ci)];
-      m_total += sl.m;
-    }
-    const double* l0 = sys_[0].schur[static_cast<std::size_t>(nxt)].data();
-    detail::forward_subst(l0, m_total, kViaRows, x.data());
-    detail::backward_subst_t(l0, m_total, kViaRows, x.data());
-    int u_first = n_;
-    for (int k = 0; k < n_list; ++k)
-      u_first = std::min(u_first, slots_[static_cast<std::size_t>(list[static_cast<std::size_t>(k)])].first);
-    std::fill_n(u_.data() + u_first, n_ - u_first, 0.0);
-    int off = 0;
-    for (int k = 0; k < n_list; ++k) {
-      const int slot = list[static_cast<std::size_t>(k)];
-      const SlotData& sl = slots_[static_cast<std::size_t>(slot)];
-      double* wv = alpha_next + kSysDim + static_cast<std::size_t>(slot) * O;
-      for (int r = 0; r < O; ++r) wv[r] = 0.0;
-      for (int ci = 0; ci < sl.m; ++ci) {
-        const double xa = x[static_cast<std::size_t>(off + ci)];
-        wv[sl.obs[static_cast<std::size_t>(ci)]] = xa;
-        detail::axpy(u_.data() + sl.first, xa, f_col(sys_[0], slot, ci) + sl.first, n_ - sl.first);
-      }
-      off += sl.m;
-    }
-    detail::lower_t_matvec(sys_[0].linv.data(), n_, kSysDim, u_.data(), alpha_next, u_first);
-    for (int k = 0; k < n_; ++k) alpha_next[k] = alpha0_[static_cast<std::size_t>(k)] - alpha_next[k];
-  } else {
-    for (int k = 0; k < n_; ++k) alpha_next[k] = alpha0_[static_cast<std::size_t>(k)];
+}
+
+WBL_KMP_TEMPLATE
+void WBL_KMP::compute_new_blocks(System& sys, bool base_system, const PendingUpdate& up) noexcept {
+  std::array<double*, kKmpMaxViaEditsPerUpdate> outs{};
+  for (int t = 0; t < up.n_live; ++t) {
+    outs[static_cast<std::size_t>(t)] = f_col(sys, up.live_slot[static_cast<std::size_t>(t)], 0);
   }
-  // Commit.
+  if (up.n_live > 0) mul_linv_b(sys, up.live_data.data(), outs.data(), up.n_live);
+  for (int t = 0; t < up.n_live; ++t) {
+    const int a = up.live_slot[static_cast<std::size_t>(t)];
+    const SlotData& sa = slots_[static_cast<std::size_t>(a)];
+    if (base_system) bt_times(sa, alpha0_.data(), 1, b_alpha0_.data() + static_cast<std::size_t>(a) * O, O);
+    for (int k = 0; k < up.n_list; ++k) {
+      const int b = up.list[static_cast<std::size_t>(k)];
+      const SlotData& sb = slots_[static_cast<std::size_t>(b)];
+      // F_a^T F_b over the rows where both can be non-zero; the mirror block F_b^T F_a is its transpose.
+      double* ab = cross_block(sys, a, b);
+      const int f0 = std::max(sa.first, sb.first);
+      for (int cj = 0; cj < sb.m; ++cj)
+        for (int ci = 0; ci < sa.m; ++ci)
+          ab[static_cast<std::size_t>(cj) * O + ci] =
+              detail::dot(f_col(sys, a, ci) + f0, f_col(sys, b, cj) + f0, n_ - f0);
+      if (b != a) {
+        double* ba = cross_block(sys, b, a);
+        for (int cj = 0; cj < sb.m; ++cj)
+          for (int ci = 0; ci < sa.m; ++ci)
+            ba[static_cast<std::size_t>(ci) * O + cj] = ab[static_cast<std::size_t>(cj) * O + ci];
+      }
+    }
+  }
+}
+
+WBL_KMP_TEMPLATE
+void WBL_KMP::solve_via_weights(const PendingUpdate& up, int buf, ViaSolution& x) const noexcept {
+  int m_total = 0;
+  for (int k = 0; k < up.n_list; ++k) {
+    const int slot = up.list[static_cast<std::size_t>(k)];
+    const SlotData& sl = slots_[static_cast<std::size_t>(slot)];
+    const double* b_alpha0 = b_alpha0_.data() + static_cast<std::size_t>(slot) * O;
+    for (int ci = 0; ci < sl.m; ++ci)
+      x[static_cast<std::size_t>(m_total + ci)] = sl.y.coeff(sl.obs[static_cast<std::size_t>(ci)]) - b_alpha0[ci];
+    m_total += sl.m;
+  }
+  const double* l0 = sys_[0].schur[static_cast<std::size_t>(buf)].data();
+  detail::forward_subst(l0, m_total, kViaRows, x.data());
+  detail::backward_subst_t(l0, m_total, kViaRows, x.data());
+}
+
+WBL_KMP_TEMPLATE
+void WBL_KMP::store_weights(const PendingUpdate& up, const ViaSolution& x, int buf) noexcept {
+  double* alpha_next = alpha_[static_cast<std::size_t>(buf)].data();
+  // u = F alpha_via is zero above the first row any listed F column can reach.
+  int u_first = n_;
+  for (int k = 0; k < up.n_list; ++k)
+    u_first = std::min(u_first, slots_[static_cast<std::size_t>(up.list[static_cast<std::size_t>(k)])].first);
+  std::fill_n(u_.data() + u_first, n_ - u_first, 0.0);
+  int off = 0;
+  for (int k = 0; k < up.n_list; ++k) {
+    const int slot = up.list[static_cast<std::size_t>(k)];
+    const SlotData& sl = slots_[static_cast<std::size_t>(slot)];
+    double* wv = alpha_next + kSysDim + static_cast<std::size_t>(slot) * O;
+    for (int r = 0; r < O; ++r) wv[r] = 0.0;
+    for (int ci = 0; ci < sl.m; ++ci) {
+      const double xa = x[static_cast<std::size_t>(off + ci)];
+      wv[sl.obs[static_cast<std::size_t>(ci)]] = xa;
+      detail::axpy(u_.data() + sl.first, xa, f_col(sys_[0], slot, ci) + sl.first, n_ - sl.first);
+    }
+    off += sl.m;
+  }
+  detail::lower_t_matvec(sys_[0].linv.data(), n_, kSysDim, u_.data(), alpha_next, u_first);
+  for (int k = 0; k < n_; ++k) alpha_next[k] = alpha0_[static_cast<std::size_t>(k)] - alpha_next[k];
+}
+
+WBL_KMP_TEMPLATE
+void WBL_KMP::commit_update(const PendingUpdate& up, int count, ViaId* ids_out, int buf) noexcept {
   for (int e = 0; e < count; ++e) {
-    const int f = edit_slot[static_cast<std::size_t>(e)];
+    const int f = up.edit_slot[static_cast<std::size_t>(e)];
     ViaId id = kNoVia;
-    if (f >= 0 && std::find(list.begin(), list.begin() + n_list, f) != list.begin() + n_list) {
+    if (f >= 0 && up.listed(f)) {
       id = (static_cast<ViaId>(next_serial_) << 8) | static_cast<ViaId>(f + 1);
       next_serial_ = (next_serial_ + 1u) & 0xFFFFFFu;
       if (next_serial_ == 0u) next_serial_ = 1u;
@@ -710,10 +790,9 @@ Status WBL_KMP::apply(const Edit* edits, int count, ViaId* ids_out) noexcept {
     }
     if (ids_out != nullptr) ids_out[e] = id;
   }
-  for (int k = 0; k < n_list; ++k) active_[static_cast<std::size_t>(k)] = list[static_cast<std::size_t>(k)];
-  n_active_ = n_list;
-  cur_ = nxt;
-  return Status::kOk;
+  for (int k = 0; k < up.n_list; ++k) active_[static_cast<std::size_t>(k)] = up.list[static_cast<std::size_t>(k)];
+  n_active_ = up.n_list;
+  cur_ = buf;
 }
 
 WBL_KMP_TEMPLATE
@@ -754,7 +833,7 @@ WBL_KMP_TEMPLATE
 void WBL_KMP::clear_vias() noexcept {
   if (!initialized_) return;
   const int nxt = 1 - cur_;
-  for (int k = 0; k < n_; ++k) alpha_[static_cast<std::size_t>(nxt)][static_cast<std::size_t>(k)] = alpha0_[static_cast<std::size_t>(k)];
+  load_reference_weights(nxt);
   n_active_ = 0;
   cur_ = nxt;
 }
