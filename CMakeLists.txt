@@ -51,9 +51,9 @@ target_compile_options(wbl_eigen INTERFACE
 add_subdirectory(firmware)
 if(NOT WBL_FIRMWARE_ONLY)
   add_subdirectory(hal)
-  if(WBL_BUILD_SIM)
-    add_subdirectory(sim)
-  endif()
+  # sim/ always: its file I/O library (sim/io) serves the host tools too; the simulator itself only with
+  # WBL_BUILD_SIM (sim/CMakeLists.txt).
+  add_subdirectory(sim)
   # Host programs; those that need the simulator skip themselves when wbl::sim is absent (aarch64 cross build).
   add_subdirectory(host)
   add_subdirectory(tools)

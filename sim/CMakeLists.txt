@@ -1,3 +1,11 @@
+# wbl::io — bounded whole-file reads and checked writes (sim/io): the lowest layer that reads files from disk is the
+# scenario runner (model files, scenarios), and the host tools above use it too; it needs no simulator, so it is built
+# also when WBL_BUILD_SIM is OFF.
+add_subdirectory(io)
+if(NOT WBL_BUILD_SIM)
+  return()
+endif()
+
 # wbl::sim — the host simulator (Box2D 2.4.1 base, kinematic or torque-driven arm, object, perception, HAL
 # implementations). A clean library with a per-tick API: the scenario runner, the CAN gateway emulator and the
 # benchmarks all drive it.

@@ -18,9 +18,9 @@ endfunction()
 
 wbl_add_libfuzzer(model_fuzz MAX_LEN 12000 SEEDS ${_corpus}/model
   SOURCES tests/fuzz/model_fuzz.cpp firmware/src/model/model_parser.cpp firmware/src/model/crc32.cpp
-          tools/learning/src/model_writer.cpp tools/io/src/file_io.cpp)
+          tools/learning/src/model_writer.cpp sim/io/src/file_io.cpp)
 wbl_add_libfuzzer(demo_csv_fuzz MAX_LEN 4096 SEEDS ${_corpus}/demo_csv
-  SOURCES tests/fuzz/demo_csv_fuzz.cpp tools/demos/src/demo_csv.cpp tools/io/src/file_io.cpp
+  SOURCES tests/fuzz/demo_csv_fuzz.cpp tools/demos/src/demo_csv.cpp sim/io/src/file_io.cpp
           tools/learning/src/mapping.cpp)
 wbl_add_libfuzzer(scenario_fuzz MAX_LEN 4096 SEEDS ${_corpus}/scenario ${PROJECT_SOURCE_DIR}/host/data/scenarios
   SOURCES tests/fuzz/scenario_fuzz.cpp sim/src/scenario.cpp firmware/src/skill/skill_config.cpp

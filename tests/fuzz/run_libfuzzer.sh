@@ -21,7 +21,7 @@ mkdir -p "$work/corpus"
 sources=()
 for s in "$@"; do sources+=("$src/$s"); done
 "$cxx" -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-  -I"$src/firmware/include" -I"$src/hal/include" -I"$src/sim/include" -I"$src/tools/io/include" \
+  -I"$src/firmware/include" -I"$src/hal/include" -I"$src/sim/include" -I"$src/sim/io/include" \
   -I"$src/tools/demos/include" -I"$src/tools/learning/include" -I"$src/tests/learning" -isystem /usr/include/eigen3 \
   "${sources[@]}" -o "$work/$name"
 for d in "${seeds[@]}"; do

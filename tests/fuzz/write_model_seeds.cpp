@@ -1,8 +1,8 @@
 // Writes the model-parser fuzz seeds (tests/fuzz/corpus/model/*.wblm): small valid, plausible models (random_model
 // of the learning tests), so mutations start next to every content check. Regenerate:
-//   g++ -std=c++20 -Ifirmware/include -Ihal/include -Itools/learning/include -Itools/demos/include -Itools/io/include \
+//   g++ -std=c++20 -Ifirmware/include -Ihal/include -Itools/learning/include -Itools/demos/include -Isim/io/include \
 //       -Itests/learning -isystem /usr/include/eigen3 tests/fuzz/write_model_seeds.cpp tools/learning/src/model_writer.cpp \
-//       tools/io/src/file_io.cpp firmware/src/model/*.cpp -o /tmp/seeds && /tmp/seeds tests/fuzz/corpus/model
+//       sim/io/src/file_io.cpp firmware/src/model/*.cpp -o /tmp/seeds && /tmp/seeds tests/fuzz/corpus/model
 #include <cstdio>
 #include <string>
 

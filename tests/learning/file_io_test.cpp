@@ -1,4 +1,4 @@
-// Bounded whole-file reads (tools/io): a directory, /dev/zero, a FIFO with no writer, a 300-character name, a file
+// Bounded whole-file reads (sim/io): a directory, /dev/zero, a FIFO with no writer, a 300-character name, a file
 // over the cap, a missing file: refused with a message naming the path, never an exception, never a hang.
 #include <gtest/gtest.h>
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The dependency direction firmware <- hal <- sim <- host/tools, and tests may include anything, but nothing outside
 # tests/ uses a header from tests/: no `#include` naming tests/, and no CMake file outside tests/ putting a folder of
-# tests/ on an include path. Prints every violation (file:line) and exits 1 if there is one.
+# tests/ on an include path. Prints every violation (file:line) and exits 1 if there is one. The direction between the
+# other layers is tools/ci/check_dependency_direction.sh's.
 # Usage: tools/ci/check_layout.sh [source root]   (default: this checkout)
 set -uo pipefail
 root=${1:-$(cd "$(dirname "$0")/../.." && pwd)}
