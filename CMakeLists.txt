@@ -14,6 +14,11 @@ option(WBL_TEST_ORACLES "Build the tests that need oracle libraries (ALGLIB, Oro
 # The CI tiers that exclude the `slow` label at run time (sanitize, aarch64) also skip building those tests: the
 # native tier builds and runs all of them.
 option(WBL_SLOW_TESTS "Build the tests labelled slow" ON)
+# Likewise for the `vcan` label: only the vcan tier (on build/ci) runs those tests.
+option(WBL_VCAN_TESTS "Build the tests labelled vcan" ON)
+# Extra flags for the test suite's own sources (tests/), appended after the build type's: the ci preset compiles
+# gtest files and oracles at -O1 (a fraction of -O3's compile time) while everything under test keeps -O3.
+set(WBL_TEST_CXX_FLAGS "" CACHE STRING "Flags appended for the sources under tests/, e.g. -O1")
 # Off: tests, benchmarks and oracles whose libraries are missing are left out with a message (cmake/WblOptionalDeps).
 option(WBL_REQUIRE_TEST_DEPS "Fail the configuration when a test or benchmark dependency is missing" OFF)
 

@@ -12,6 +12,25 @@ target_include_directories(wbl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/s
 target_link_libraries(wbl_test_support PUBLIC wbl::firmware GTest::gtest PRIVATE wbl::build_options)
 
 include(GoogleTest)
+# wbl_test_sources_flags(<target>): WBL_TEST_CXX_FLAGS (e.g. -O1) on the target's own sources under tests/ only,
+# after the build type's flags (the last -O wins). Libraries under test (firmware, hal, sim, host) are separate
+# targets and keep the build type's flags; a test that compiles a library source into itself keeps it too.
+function(wbl_test_sources_flags target)
+  if(NOT WBL_TEST_CXX_FLAGS)
+    return()
+  endif()
+  get_target_property(_srcs ${target} SOURCES)
+  foreach(_s IN LISTS _srcs)
+    cmake_path(ABSOLUTE_PATH _s BASE_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} NORMALIZE OUTPUT_VARIABLE _abs)
+    cmake_path(IS_PREFIX WBL_TESTS_DIR "${_abs}" NORMALIZE _in_tests)
+    if(_in_tests)
+      set_property(SOURCE ${_s} APPEND PROPERTY COMPILE_OPTIONS ${WBL_TEST_CXX_FLAGS})
+    endif()
+  endforeach()
+endfunction()
+set(WBL_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+wbl_test_sources_flags(wbl_test_support)
+
 # wbl_add_gtest(<name> SOURCES <files...> [LIBS <targets...>] [LABELS <labels...>] [TIMEOUT <s>])
 # Builds one gtest executable linked with the malloc interposer (alloc_guard) and registers its tests with ctest.
 function(wbl_add_gtest name)
@@ -19,7 +38,11 @@ function(wbl_add_gtest name)
   if("slow" IN_LIST ARG_LABELS AND NOT WBL_SLOW_TESTS)
     return()  # tier that never runs it (WBL_SLOW_TESTS=OFF): not built either
   endif()
+  if("vcan" IN_LIST ARG_LABELS AND NOT WBL_VCAN_TESTS)
+    return()  # same for the vcan label (WBL_VCAN_TESTS=OFF)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
+  wbl_test_sources_flags(${name})
   target_link_libraries(${name} PRIVATE wbl::test_support GTest::gtest_main wbl::build_options ${ARG_LIBS})
   if(CMAKE_CROSSCOMPILING_EMULATOR)
     target_compile_definitions(${name} PRIVATE WBL_TEST_EMULATED=1)  # run under qemu: tests may shrink their sizes

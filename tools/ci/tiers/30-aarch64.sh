@@ -5,7 +5,9 @@
 # ALGLIB or KDL libraries are installed (multiarch arm64 -dev packages would force an upgrade of the host glibc to
 # the archive's newest, and libalglib-dev is not multiarch), so the preset sets WBL_BUILD_SIM=OFF and
 # WBL_TEST_ORACLES=OFF. Labels `slow` and `vcan` are excluded (qemu-user forwards sockets to the host kernel, which
-# has no CAN; SocketCAN tests stay on x86-64 in user-mode Linux).
+# has no CAN; SocketCAN tests stay on x86-64 in user-mode Linux), and the tests with those labels are not built
+# (WBL_SLOW_TESTS=OFF, WBL_VCAN_TESTS=OFF). As in the ci preset, the sources under tests/ are compiled at -O1
+# (WBL_TEST_CXX_FLAGS) and everything under test at the preset's -O3.
 set -euo pipefail
 source "$(dirname "$0")/../lib.sh"
 cd "$wbl_root"
