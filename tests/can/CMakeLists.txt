@@ -17,7 +17,9 @@ wbl_add_gtest(can_vcan_test SOURCES vcan_socket_test.cpp LIBS wbl::hal_socketcan
 if(TARGET wbl_robot)
   wbl_add_gtest(can_vcan_pick_place_test SOURCES vcan_pick_place_test.cpp
                 LIBS wbl::robot LABELS vcan TIMEOUT 600)
-  target_compile_definitions(can_vcan_pick_place_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(TARGET can_vcan_pick_place_test)  # not built with WBL_VCAN_TESTS=OFF
+    target_compile_definitions(can_vcan_pick_place_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
 endif()
 
 # libFuzzer run of the decoder (clang; skipped with exit 77 where clang/libFuzzer is missing, required in CI).
