@@ -17,7 +17,9 @@ wbl_add_gtest(can_vcan_test SOURCES vcan_socket_test.cpp LIBS wbl::hal_socketcan
 if(TARGET wbl_robot)
   wbl_add_gtest(can_vcan_pick_place_test SOURCES vcan_pick_place_test.cpp
                 LIBS wbl::robot LABELS vcan TIMEOUT 600)
-  target_compile_definitions(can_vcan_pick_place_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(TARGET can_vcan_pick_place_test)  # not built with WBL_VCAN_TESTS=OFF
+    target_compile_definitions(can_vcan_pick_place_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
 endif()
 
 # libFuzzer run of the decoder (clang; skipped with exit 77 where clang/libFuzzer is missing, required in CI).
@@ -32,6 +34,9 @@ if(TARGET wbl AND TARGET can_vcan_test)
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vcan_cli)
   set_tests_properties(can_vcan_cli_two_process_and_replay PROPERTIES LABELS vcan SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
-add_executable(can_vcan_replay_check vcan_replay_check.cpp)
-target_link_libraries(can_vcan_replay_check PRIVATE wbl::hal_socketcan wbl::build_options)
+if(WBL_VCAN_TESTS)
+  add_executable(can_vcan_replay_check vcan_replay_check.cpp)
+  target_link_libraries(can_vcan_replay_check PRIVATE wbl::hal_socketcan wbl::build_options)
+  wbl_test_sources_flags(can_vcan_replay_check)
+endif()
 wbl_add_gtest(can_vcan_fault_test SOURCES vcan_fault_test.cpp LIBS wbl::hal_socketcan LABELS vcan TIMEOUT 120)
