@@ -193,6 +193,80 @@ TEST_F(ReactiveTest, AllGoalSlotsFitAndTheBufferNeverOverflows) {
   EXPECT_EQ(tkmp_->via_count(), wbl::kTkmpViaCapacity);
 }
 
+TEST_F(ReactiveTest, ABaseSettleGoalPinsTheBasePoseBeforeTheViaTimeAndGoesWithTheGoal) {
+  ASSERT_EQ(rr_.start(0.0, time_truth(0.0).head<3>(), time_truth(0.0).tail<3>()), Status::kOk);
+  Goal g;
+  g.t_via = 8.0;
+  g.ee_position = time_truth(8.0).head<3>() + Eigen::Vector3d(0.1, 0.15, 0.0);
+  g.base_given = true;
+  g.base_pose = time_truth(8.0).tail<3>() + wbl::BaseVec(-0.3, 0.4, -0.5);  // far from the demonstrated pose
+  g.base_settle = 0.6;  // under the fixture's kernel length (0.8 s)
+  GoalResult res;
+  ASSERT_EQ(rr_.set_goal(2.0, g, &res), Status::kOk);
+  EXPECT_TRUE(res.settled);
+  EXPECT_EQ(tkmp_->via_count(), 4);  // start, anchor, goal, settle
+  // The base is at the placed pose at both ends of [t_via - settle, t_via] and stays near it in between (the KMP
+  // interpolates between the two pins).
+  EXPECT_LE((at(g.t_via - g.base_settle).base_pose - g.base_pose).norm(), 1e-3);
+  EXPECT_LE((at(g.t_via).base_pose - g.base_pose).norm(), 1e-3);
+  double worst = 0.0;
+  for (double t = g.t_via - g.base_settle; t <= g.t_via + 1e-9; t += 0.05) {
+    worst = std::max(worst, (at(t).base_pose - g.base_pose).norm());
+  }
+  EXPECT_LE((at(g.t_via).ee_position - g.ee_position).norm(), 1e-3);
+  // Without a settle the same goal lets the base swing with the demonstration inside that window.
+  Goal plain = g;
+  plain.base_settle = 0.0;
+  ASSERT_EQ(rr_.set_goal(2.1, plain, &res), Status::kOk);
+  EXPECT_FALSE(res.settled);
+  EXPECT_EQ(tkmp_->via_count(), 3);  // the settle point went with the goal's replacement
+  const double free_start = (at(g.t_via - g.base_settle).base_pose - g.base_pose).norm();
+  std::printf("base settle: worst distance from the placed pose over the window %.3g (without a settle %.3g at its "
+              "start)\n", worst, free_start);
+  EXPECT_LT(worst, 0.3 * free_start);
+  // Moving the goal moves its settle point; clearing the goal removes both.
+  g.t_via = 9.0;
+  ASSERT_EQ(rr_.set_goal(2.2, g, &res), Status::kOk);
+  EXPECT_TRUE(res.settled);
+  EXPECT_EQ(tkmp_->via_count(), 4);
+  EXPECT_LE((at(g.t_via - g.base_settle).base_pose - g.base_pose).norm(), 1e-3);
+  ASSERT_EQ(rr_.clear_goal(2.3, 0), Status::kOk);
+  EXPECT_EQ(tkmp_->via_count(), 2);  // start, anchor
+}
+
+TEST_F(ReactiveTest, ABaseSettleIsSkippedInThePastOrWithoutRoomAndNeverCostsAGoalItsViaPoint) {
+  ASSERT_EQ(rr_.start(0.0, time_truth(0.0).head<3>(), time_truth(0.0).tail<3>()), Status::kOk);
+  Goal g;
+  g.t_via = 3.0;
+  g.ee_position = time_truth(3.0).head<3>();
+  g.base_settle = 1.5;
+  GoalResult res;
+  ASSERT_EQ(rr_.set_goal(2.0, g, &res), Status::kOk);  // the settle time 1.5 s is before now
+  EXPECT_FALSE(res.settled);
+  EXPECT_EQ(tkmp_->via_count(), 3);
+  // Every goal slot taken, each asking for a settle point: the early goals get one, later goals take the room back,
+  // and every goal keeps its via-point.
+  int settled = 0;
+  for (int id = 1; id < wbl::kReactiveGoalCapacity; ++id) {
+    Goal h = g;
+    h.id = id;
+    h.t_via = 4.0 + id;
+    h.ee_position = time_truth(h.t_via).head<3>();
+    ASSERT_EQ(rr_.set_goal(2.0 + 0.1 * id, h, &res), Status::kOk) << id;
+    settled += res.settled ? 1 : 0;
+  }
+  EXPECT_GE(settled, 2);
+  EXPECT_EQ(tkmp_->via_count(), wbl::kTkmpViaCapacity);
+  for (int id = 0; id < wbl::kReactiveGoalCapacity; ++id) EXPECT_TRUE(rr_.goal_active(id)) << id;
+  const auto before = at(6.0);
+  for (double bad : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    Goal b = g;
+    b.base_settle = bad;
+    EXPECT_EQ(rr_.set_goal(2.9, b), Status::kInvalidArgument);
+  }
+  EXPECT_EQ(at(6.0).base_pose, before.base_pose);
+}
+
 TEST_F(ReactiveTest, SampleAfterTheEndHoldsThePositionWithZeroVelocity) {
   wbl::ReferenceSample s;
   QueryInfo info;

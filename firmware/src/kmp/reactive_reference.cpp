@@ -44,6 +44,7 @@ Status ReactiveReference::init(const Config& config, Tkmp& tkmp, const Mkmp& mkm
   start_via_ = kNoVia;
   anchor_via_ = kNoVia;
   goal_via_.fill(kNoVia);
+  settle_via_.fill(kNoVia);
   return Status::kOk;
 }
 
@@ -67,20 +68,24 @@ Status ReactiveReference::start(double t0, const Vec3& ee0, const BaseVec& base0
   start_via_ = kNoVia;
   anchor_via_ = kNoVia;
   goal_via_.fill(kNoVia);
+  settle_via_.fill(kNoVia);
   return tkmp_->insert_via(v, &start_via_);
 }
 
-bool ReactiveReference::anchor_allowed(double t_now, ViaId ignore_a, ViaId ignore_b) const noexcept {
-  if (!config_.continuity_anchor) return false;
-  if (t_now < tkmp_->input_min().coeff(0) || t_now > tkmp_->input_max().coeff(0)) return false;
+bool ReactiveReference::time_free(double t, ViaId ignore_a, ViaId ignore_b) const noexcept {
+  if (t < tkmp_->input_min().coeff(0) || t > tkmp_->input_max().coeff(0)) return false;
   for (int i = 0; i < tkmp_->via_count(); ++i) {
     const ViaId id = tkmp_->via_id(i);
     if (id == ignore_a || id == ignore_b || id == anchor_via_) continue;
     Tkmp::Via v;
     if (tkmp_->get_via(id, v) != Status::kOk) continue;
-    if (std::abs(v.s.coeff(0) - t_now) < config_.anchor_min_separation) return false;
+    if (std::abs(v.s.coeff(0) - t) < config_.anchor_min_separation) return false;
   }
   return true;
+}
+
+bool ReactiveReference::anchor_allowed(double t_now, ViaId ignore_a, ViaId ignore_b) const noexcept {
+  return config_.continuity_anchor && time_free(t_now, ignore_a, ignore_b);
 }
 
 Status ReactiveReference::make_anchor(double t_now, Tkmp::Via& via) const noexcept {
@@ -108,6 +113,7 @@ Status ReactiveReference::commit(Tkmp::Edit* edits, int count, ViaId* ids) noexc
   refresh(start_via_);
   refresh(anchor_via_);
   for (ViaId& g : goal_via_) refresh(g);
+  for (ViaId& g : settle_via_) refresh(g);
   return Status::kOk;
 }
 
@@ -135,11 +141,12 @@ Status ReactiveReference::set_goal(double t_now, const Goal& goal, GoalResult* r
     const Status ms = mkmp_->predict_mean(goal.ee_position, base, &minfo);
     if (ms != Status::kOk) return ms;
   }
-  // Continuity at t_now, in the same atomic update. The anchor edit goes first so that a goal kUpsert never
-  // matches the old anchor (it is already replaced) nor the new one (anchor_min_separation).
-  std::array<Tkmp::Edit, 2> edits{};
-  int n = 0;
+  if (!std::isfinite(goal.base_settle) || goal.base_settle < 0.0) return Status::kInvalidArgument;
   const ViaId old = goal_via_[static_cast<std::size_t>(goal.id)];
+  const ViaId old_settle = settle_via_[static_cast<std::size_t>(goal.id)];
+  // Continuity at t_now, in the same atomic update. The goal's old settle via-point is handled first and the anchor
+  // edit before the goal, so that neither kUpsert matches a via-point this update replaces (the anchor never meets
+  // the old settle point, the goal never the old or the new anchor: anchor_min_separation).
   // The goal's previous via-point may sit at t_now itself (a reference clock resting at a reached target): then
   // a new anchor would land on it, so the anchor takes over its slot and the goal becomes a new via-point.
   bool old_at_now = false;
@@ -148,10 +155,10 @@ Status ReactiveReference::set_goal(double t_now, const Goal& goal, GoalResult* r
     old_at_now = tkmp_->get_via(old, ov) == Status::kOk &&
                  std::abs(ov.s.coeff(0) - t_now) < config_.anchor_min_separation;
   }
+  Tkmp::Edit ae{};
   bool anchored = false;
   bool anchor_took_old = false;
-  if (std::abs(goal.t_via - t_now) >= config_.anchor_min_separation && anchor_allowed(t_now, old, kNoVia)) {
-    Tkmp::Edit& ae = edits[static_cast<std::size_t>(n++)];
+  if (std::abs(goal.t_via - t_now) >= config_.anchor_min_separation && anchor_allowed(t_now, old, old_settle)) {
     const Status as = make_anchor(t_now, ae.via);
     if (as != Status::kOk) return as;
     if (anchor_via_ != kNoVia) {
@@ -168,8 +175,7 @@ Status ReactiveReference::set_goal(double t_now, const Goal& goal, GoalResult* r
     anchored = true;
   }
   // Steps 3-4: the desired point and its covariance.
-  const int goal_edit = n;
-  Tkmp::Edit& ge = edits[static_cast<std::size_t>(n++)];
+  Tkmp::Edit ge{};
   ge.kind = (old != kNoVia && !anchor_took_old) ? ViaEditKind::kReplace : ViaEditKind::kUpsert;
   ge.target = anchor_took_old ? kNoVia : old;
   ge.via.s.coeffRef(0) = goal.t_via;
@@ -178,17 +184,62 @@ Status ReactiveReference::set_goal(double t_now, const Goal& goal, GoalResult* r
   ge.via.mu.segment<3>(tkmp_index::kBase) = base;
   ge.via.sigma = diag_cov(config_.pass_variance_position, config_.pass_variance_velocity, config_.pass_variance_base);
   ge.via.observed = kPosBits | kBaseBits | (goal.velocity == GoalVelocity::kGiven ? kVelBits : 0u);
+  // The base settle via-point (Goal::base_settle): replaced with the goal, or removed when this goal asks for none.
+  // Settle points are optional: one that has no room is skipped, and a goal that needs room takes it from another
+  // goal's settle point, so settle points never cost a goal its via-point.
+  const double t_settle = goal.t_via - goal.base_settle;
+  const int added = (anchored && ae.kind == ViaEditKind::kUpsert ? 1 : 0) + (ge.kind == ViaEditKind::kUpsert ? 1 : 0);
+  const int without_settle = tkmp_->via_count() + added - (old_settle != kNoVia ? 1 : 0);
+  const bool settle = goal.base_settle >= config_.anchor_min_separation &&
+                      t_settle - t_now >= config_.anchor_min_separation &&
+                      without_settle + 1 <= Tkmp::kViaCapacity && time_free(t_settle, old, old_settle);
+  int evicted = -1;
+  if (without_settle > Tkmp::kViaCapacity) {
+    for (int k = 0; k < kReactiveGoalCapacity && evicted < 0; ++k)
+      if (k != goal.id && settle_via_[static_cast<std::size_t>(k)] != kNoVia) evicted = k;
+  }
+  std::array<Tkmp::Edit, 4> edits{};
+  int n = 0;
+  if (evicted >= 0) {
+    edits[0].kind = ViaEditKind::kRemove;
+    edits[0].target = settle_via_[static_cast<std::size_t>(evicted)];
+    ++n;
+  }
+  int settle_edit = -1;
+  if (settle || old_settle != kNoVia) {
+    settle_edit = n;
+    Tkmp::Edit& se = edits[static_cast<std::size_t>(n++)];
+    se.target = old_settle;
+    if (settle) {
+      se.kind = old_settle != kNoVia ? ViaEditKind::kReplace : ViaEditKind::kUpsert;
+      se.via.s.coeffRef(0) = t_settle;
+      se.via.mu.setZero();
+      se.via.mu.segment<3>(tkmp_index::kBase) = base;
+      se.via.sigma =
+          diag_cov(config_.pass_variance_position, config_.pass_variance_velocity, config_.pass_variance_base);
+      se.via.observed = kBaseBits;
+    } else {
+      se.kind = ViaEditKind::kRemove;
+    }
+  }
+  const int anchor_edit = anchored ? n : -1;
+  if (anchored) edits[static_cast<std::size_t>(n++)] = ae;
+  const int goal_edit = n;
+  edits[static_cast<std::size_t>(n++)] = ge;
   // Step 5: re-solve (Schur update against the learned base system).
-  std::array<ViaId, 2> ids{};
+  std::array<ViaId, 4> ids{};
   const Status st = commit(edits.data(), n, ids.data());
   if (st != Status::kOk) return st;
   goal_via_[static_cast<std::size_t>(goal.id)] = ids[static_cast<std::size_t>(goal_edit)];
-  if (anchored) anchor_via_ = ids[0];
+  settle_via_[static_cast<std::size_t>(goal.id)] = settle ? ids[static_cast<std::size_t>(settle_edit)] : kNoVia;
+  if (evicted >= 0) settle_via_[static_cast<std::size_t>(evicted)] = kNoVia;
+  if (anchored) anchor_via_ = ids[static_cast<std::size_t>(anchor_edit)];
   if (result != nullptr) {
     result->base_pose = base;
     result->base_outside_demos = minfo.outside_span;
     result->anchored = anchored;
     result->via = ids[static_cast<std::size_t>(goal_edit)];
+    result->settled = settle;
   }
   return Status::kOk;
 }
@@ -198,24 +249,31 @@ Status ReactiveReference::clear_goal(double t_now, int id) noexcept {
   if (id < 0 || id >= kReactiveGoalCapacity || !std::isfinite(t_now)) return Status::kInvalidArgument;
   const ViaId old = goal_via_[static_cast<std::size_t>(id)];
   if (old == kNoVia) return Status::kNotFound;
-  std::array<Tkmp::Edit, 2> edits{};
+  const ViaId old_settle = settle_via_[static_cast<std::size_t>(id)];
+  std::array<Tkmp::Edit, 3> edits{};
   int n = 0;
   edits[0].kind = ViaEditKind::kRemove;
   edits[0].target = old;
   ++n;
+  if (old_settle != kNoVia) {
+    edits[1].kind = ViaEditKind::kRemove;
+    edits[1].target = old_settle;
+    ++n;
+  }
   int anchor_edit = -1;
-  if (anchor_allowed(t_now, old, kNoVia)) {
-    Tkmp::Edit& ae = edits[1];
+  if (anchor_allowed(t_now, old, old_settle)) {
+    Tkmp::Edit& ae = edits[static_cast<std::size_t>(n)];
     const Status as = make_anchor(t_now, ae.via);
     if (as != Status::kOk) return as;
     ae.kind = anchor_via_ != kNoVia ? ViaEditKind::kReplace : ViaEditKind::kUpsert;
     ae.target = anchor_via_;
     anchor_edit = n++;
   }
-  std::array<ViaId, 2> ids{};
+  std::array<ViaId, 3> ids{};
   const Status st = commit(edits.data(), n, ids.data());
   if (st != Status::kOk) return st;
   goal_via_[static_cast<std::size_t>(id)] = kNoVia;
+  settle_via_[static_cast<std::size_t>(id)] = kNoVia;
   if (anchor_edit >= 0) anchor_via_ = ids[static_cast<std::size_t>(anchor_edit)];
   return Status::kOk;
 }

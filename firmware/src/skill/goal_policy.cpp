@@ -119,6 +119,12 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
   g.goal.base_given = true;
   g.goal.base_pose = placed.pose;
   g.base_moved = placed.distance;
+  // Only a pick or a place, and only with the time to get there first: a reach is a short, direct approach (its
+  // via time is at most kMaxReachLead ahead), and a settle point too soon after now would rush the base.
+  const bool settle_goal = g.pick || role == hal::TargetRole::kPlace;
+  if (settle_goal && placed.distance > kBaseSettleMoved && tau_via - ctx.tau_anchor >= kBaseSettleMinLead) {
+    g.goal.base_settle = kBaseSettleLead;
+  }
   out = g;
   return Status::kOk;
 }

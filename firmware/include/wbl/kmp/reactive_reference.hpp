@@ -6,7 +6,8 @@
 /// current time stays continuous (continuity anchor), so the controller never stops its clock (unlike paper §3.2.2).
 ///
 /// Via-points held in the T-KMP: the start point (start()), the continuity anchor (replaced by every update) and
-/// up to kReactiveGoalCapacity goals (one per goal id; a moved object replaces that goal's previous via-point).
+/// up to kReactiveGoalCapacity goals (one per goal id; a moved object replaces that goal's previous via-point),
+/// each with an optional base-only settle via-point (Goal::base_settle) that is replaced and removed with it.
 ///
 /// Continuity design. Each set_goal()/clear_goal() at t_now evaluates the current reference xi(t_now) (p, v, base)
 /// and inserts it as an "anchor" via-point at t_now with tiny variance, in the SAME atomic update as the goal
@@ -48,6 +49,15 @@ struct Goal {
   /// to a feasible one); false: Algorithm 1 step 2, the M-KMP pose for ee_position.
   bool base_given = false;
   BaseVec base_pose = BaseVec::Zero();      ///< [x m, y m, yaw rad] frame W (base_given only)
+  /// [s] reference time, >= 0. > 0: the base reaches its via pose this long before t_via and stays near it (a
+  /// second, base-only via-point of this goal at t_via - base_settle), so the arm makes the last approach from an
+  /// (almost) standing base. Used when the demonstrated base motion around the goal does not fit the placed pose. Skipped
+  /// (GoalResult::settled = false) when t_via - base_settle is not at least anchor_min_separation after t_now,
+  /// when another goal's via-point is that close to it, or when the T-KMP via buffer has no room for it; a goal
+  /// that needs room takes it from another goal's settle point. The base stays near the pose between the two
+  /// via-points only if base_settle is short against the T-KMP kernel length (about one length or less): over a
+  /// longer window the KMP falls back towards the demonstration in between.
+  double base_settle = 0.0;
 };
 
 /// What one set_goal() did (for logs/tests).
@@ -56,6 +66,7 @@ struct GoalResult {
   bool base_outside_demos = false;      ///< the target was outside the M-KMP reference bounding box (prior used)
   bool anchored = false;                ///< a continuity anchor was inserted at t_now
   ViaId via = kNoVia;                   ///< the goal's via-point in the T-KMP
+  bool settled = false;                 ///< a base settle via-point was set (Goal::base_settle)
 };
 
 class ReactiveReference {
@@ -99,6 +110,8 @@ class ReactiveReference {
   [[nodiscard]] const Config& config() const noexcept { return config_; }
 
  private:
+  /// t inside the span and no via-point but ignore_a, ignore_b and the anchor within anchor_min_separation of it.
+  [[nodiscard]] bool time_free(double t, ViaId ignore_a, ViaId ignore_b) const noexcept;
   [[nodiscard]] bool anchor_allowed(double t_now, ViaId ignore_a, ViaId ignore_b) const noexcept;
   [[nodiscard]] Status make_anchor(double t_now, Tkmp::Via& via) const noexcept;
   [[nodiscard]] Status commit(Tkmp::Edit* edits, int count, ViaId* ids) noexcept;
@@ -109,6 +122,7 @@ class ReactiveReference {
   ViaId start_via_ = kNoVia;
   ViaId anchor_via_ = kNoVia;
   std::array<ViaId, kReactiveGoalCapacity> goal_via_{};
+  std::array<ViaId, kReactiveGoalCapacity> settle_via_{};  ///< each goal's base settle via-point (or kNoVia)
 };
 
 }  // namespace wbl::kmp

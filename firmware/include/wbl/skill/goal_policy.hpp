@@ -31,6 +31,9 @@
 ///    exists is refused before anything moves (kOutOfDomain, with the placement's reason), and so is a target
 ///    whose placed pose, or the target itself, lies beyond a wall as seen from the robot (the straight line from
 ///    the measured base to the placed pose, or from there to the target, crosses a wall: wall_crossing.hpp);
+///  - base settle: for a pick or a place point whose placed base pose lies more than kBaseSettleMoved from the
+///    M-KMP pose, with its via time at least kBaseSettleMinLead ahead, the base is asked to stand at the placed
+///    pose from kBaseSettleLead before the via time (Goal::base_settle); reaches never settle;
 ///  - how far the target lies outside the demonstrations (eq. 4's M-KMP variance, normalised: 0 on them, 1 where
 ///    they carry no information) is reported with the goal.
 #include <cstdint>
@@ -63,6 +66,14 @@ inline constexpr double kMinPickLead = 0.5;
 /// [s] reference time: an automatic reach via time is at least this far before the span end (a via-point closer to
 /// the end makes the KMP overshoot: its kernel has no data beyond the end to hold the reference)
 inline constexpr double kReachSpanEndMargin = 1.0;
+/// [m] placement metric (base_placement.hpp): a placed base pose this far from the M-KMP's (the demonstrations')
+/// pose for the target means the demonstrated base motion around the goal does not fit it (it may swing the
+/// footprint into the table the placement kept it clear of): the base then settles at the placed pose
+/// kBaseSettleLead before the via time and the arm makes the last approach from a standing base
+inline constexpr double kBaseSettleMoved = 0.15;
+inline constexpr double kBaseSettleLead = 1.5;  ///< [s] reference time (Goal::base_settle)
+/// [s] reference time: a settle is asked for only when the via time is at least this far after the update's anchor
+inline constexpr double kBaseSettleMinLead = 2.0 * kBaseSettleLead;
 
 /// What the demonstrations say about the task (model metadata), in reference time.
 struct TaskKnowledge {
