@@ -38,7 +38,7 @@ WBL_KMP_HOT bool cholesky_lower(double* a, int n, int ld, double rel_tol) noexce
 }
 
 WBL_KMP_HOT void forward_subst(const double* l, int n, int ld, double* x) noexcept {
-  linalg::forward_subst(l, n, ld, x);
+  linalg::forward_subst<linalg::SumOrder::kBlocked>(l, n, ld, x);
 }
 
 WBL_KMP_HOT void backward_subst_t(const double* l, int n, int ld, double* x) noexcept {

@@ -8,16 +8,20 @@
 /// Header-only so that the HQP's calls inline with a constant ld. O(1) memory, no heap, noexcept, no libm call but
 /// sqrt.
 ///
-/// One algorithm (left-looking, column by column: column j of L = (A[j:, j] - sum_k L[j:, k] L[j, k]) / L[j, j]),
-/// with the summation order a compile-time choice, since the two orders round differently:
-///  * SumOrder::kSequential subtracts the update terms one at a time in column order k = 0, 1, ...: the fewest
-///    instructions for systems of a few rows (the HQP's, at most kDof), and the rounding the HQP's results (and the
-///    shipped scenario logs) were recorded with;
-///  * SumOrder::kBlocked applies four earlier columns per sweep in the factorisation (each target element loaded and
-///    stored once per four updates) and sums the back substitution's dot products in eight lanes (blocked_dot):
-///    for the KMP's systems of hundreds of rows.
-/// The forward substitution is the same in both (every element is updated in column order).
+/// One algorithm (column j of L = (A[j:, j] - sum_k L[j:, k] L[j, k]) / L[j, j], the update terms subtracted in
+/// column order k = 0, 1, ...), with the summation order and the loop layout a compile-time choice, since the two
+/// orders round differently and suit different sizes:
+///  * SumOrder::kSequential computes each entry of L as its own dot product, row by row, the terms subtracted one at
+///    a time from one accumulator (which stays in a register): the fewest instructions for systems of a few rows
+///    (the HQP's, at most kDof), and the rounding the HQP's results (and the shipped scenario logs) were recorded
+///    with;
+///  * SumOrder::kBlocked eliminates column by column and applies four earlier columns per sweep in the factorisation
+///    (each target element loaded and stored once per four updates, contiguous in memory) and sums the back
+///    substitution's dot products in eight lanes (blocked_dot): for the KMP's systems of hundreds of rows.
+/// The forward substitution rounds the same in both (every element is reduced term by term in column order); only
+/// its loop layout follows the order: row-oriented for kSequential, column-oriented for kBlocked.
 #include <cmath>
+#include <limits>
 
 namespace wbl::linalg {
 
@@ -52,16 +56,44 @@ struct PivotFloor {
   return ((s[0] + s[1]) + (s[2] + s[3])) + tail;
 }
 
+/// The pivot test of PivotFloor with its two absolute conditions (d > 0, d > min_pivot) as one, d > lower for
+/// lower = max(0, min_pivot) (NaN when min_pivot is NaN, which rejects every pivot as d > NaN does), and finiteness
+/// as d < +inf (d > lower already rejects NaN and -inf).
+[[nodiscard]] inline double absolute_pivot_floor(PivotFloor floor) noexcept {
+  return 0.0 > floor.min_pivot ? 0.0 : floor.min_pivot;
+}
+[[nodiscard]] inline bool pivot_accepted(double d, double diag0, double lower, double relative) noexcept {
+  return d > lower && d < std::numeric_limits<double>::infinity() && d > relative * diag0;
+}
+
 /// In-place lower Cholesky of the leading n x n block. Returns false at the first pivot that `floor` rejects (the
 /// buffer is then partially overwritten).
-template <SumOrder kOrder>
+template <SumOrder Order>
 [[nodiscard]] inline bool cholesky_lower(double* a, int n, int ld, PivotFloor floor) noexcept {
+  const double lower = absolute_pivot_floor(floor);
+  const double relative = floor.relative_to_diagonal;
   for (int j = 0; j < n; ++j) {
     double* __restrict t = a + static_cast<long>(j) * ld + j;  // column j from the diagonal down
     const double diag0 = t[0];
     const int len = n - j;
-    int k = 0;
-    if constexpr (kOrder == SumOrder::kBlocked) {
+    if constexpr (Order == SumOrder::kSequential) {
+      // Row j of L (left of the diagonal) is rj[k ld], k < j; entry (j + i, j) is the dot product of rows j + i and
+      // j, its terms l_ik l_jk subtracted one at a time in one accumulator, then scaled by 1 / l_jj.
+      const double* rj = a + j;
+      double d = diag0;
+      for (int k = 0; k < j; ++k) d -= rj[static_cast<long>(k) * ld] * rj[static_cast<long>(k) * ld];
+      if (!pivot_accepted(d, diag0, lower, relative)) return false;
+      const double ljj = std::sqrt(d);
+      t[0] = ljj;
+      const double inv = 1.0 / ljj;
+      for (int i = 1; i < len; ++i) {
+        const double* ri = rj + i;
+        double v = t[i];
+        for (int k = 0; k < j; ++k) v -= ri[static_cast<long>(k) * ld] * rj[static_cast<long>(k) * ld];
+        t[i] = v * inv;
+      }
+    } else {
+      int k = 0;
       for (; k + 4 <= j; k += 4) {
         const double* c0 = a + static_cast<long>(k) * ld + j;
         const double* c1 = c0 + ld;
@@ -70,42 +102,52 @@ template <SumOrder kOrder>
         const double f0 = c0[0], f1 = c1[0], f2 = c2[0], f3 = c3[0];
         for (int i = 0; i < len; ++i) t[i] -= (f0 * c0[i] + f1 * c1[i]) + (f2 * c2[i] + f3 * c3[i]);
       }
+      for (; k < j; ++k) {
+        const double* ck = a + static_cast<long>(k) * ld + j;
+        const double f = -ck[0];
+        for (int i = 0; i < len; ++i) t[i] += f * ck[i];  // t - l_jk l_ik, exactly (negation is exact)
+      }
+      const double d = t[0];
+      if (!pivot_accepted(d, diag0, lower, relative)) return false;
+      const double ljj = std::sqrt(d);
+      t[0] = ljj;
+      const double inv = 1.0 / ljj;
+      for (int i = 1; i < len; ++i) t[i] *= inv;
     }
-    for (; k < j; ++k) {
-      const double* ck = a + static_cast<long>(k) * ld + j;
-      const double f = -ck[0];
-      for (int i = 0; i < len; ++i) t[i] += f * ck[i];  // t - l_jk l_ik, exactly (negation is exact)
-    }
-    const double d = t[0];
-    if (!(d > 0.0) || !(d > floor.min_pivot) || !(d > floor.relative_to_diagonal * diag0) || !std::isfinite(d)) {
-      return false;
-    }
-    const double ljj = std::sqrt(d);
-    t[0] = ljj;
-    const double inv = 1.0 / ljj;
-    for (int i = 1; i < len; ++i) t[i] *= inv;
   }
   return true;
 }
 
-/// x <- L^-1 x (forward substitution with the lower factor), column-oriented: x[j] /= L[j, j], then
-/// x[j+1:] -= x[j] L[j+1:, j]. Each x[i] is reduced in column order, as a row-oriented loop would.
+/// x <- L^-1 x (forward substitution with the lower factor): x[i] = (x[i] - sum_{k<i} L[i, k] x[k]) / L[i, i], the
+/// terms subtracted in column order k = 0, 1, ... in both layouts (so both round the same): row-oriented, one
+/// register accumulator per x[i] (kSequential, few rows), or column-oriented, x[j] /= L[j, j] then
+/// x[j+1:] -= x[j] L[j+1:, j] on contiguous columns (kBlocked, many rows).
+template <SumOrder Order>
 inline void forward_subst(const double* l, int n, int ld, double* x) noexcept {
-  for (int j = 0; j < n; ++j) {
-    const double* cj = l + static_cast<long>(j) * ld;
-    x[j] /= cj[j];
-    const double f = -x[j];
-    for (int i = j + 1; i < n; ++i) x[i] += f * cj[i];
+  if constexpr (Order == SumOrder::kSequential) {
+    for (int i = 0; i < n; ++i) {
+      const double* ri = l + i;  // row i: L[i, k] = ri[k ld]
+      double v = x[i];
+      for (int k = 0; k < i; ++k) v -= ri[static_cast<long>(k) * ld] * x[k];
+      x[i] = v / ri[static_cast<long>(i) * ld];
+    }
+  } else {
+    for (int j = 0; j < n; ++j) {
+      const double* cj = l + static_cast<long>(j) * ld;
+      x[j] /= cj[j];
+      const double f = -x[j];
+      for (int i = j + 1; i < n; ++i) x[i] += f * cj[i];  // x[i] - x[j] L[i, j], exactly (negation is exact)
+    }
   }
 }
 
 /// x <- L^-T x (back substitution with the transposed lower factor): x[j] = (x[j] - L[j+1:, j] . x[j+1:]) / L[j, j],
 /// the dot product subtracted term by term (kSequential) or as one blocked_dot (kBlocked).
-template <SumOrder kOrder>
+template <SumOrder Order>
 inline void backward_subst_t(const double* l, int n, int ld, double* x) noexcept {
   for (int j = n - 1; j >= 0; --j) {
     const double* cj = l + static_cast<long>(j) * ld;
-    if constexpr (kOrder == SumOrder::kBlocked) {
+    if constexpr (Order == SumOrder::kBlocked) {
       x[j] = (x[j] - blocked_dot(cj + j + 1, x + j + 1, n - j - 1)) / cj[j];
     } else {
       double v = x[j];

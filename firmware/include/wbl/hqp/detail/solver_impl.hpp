@@ -86,7 +86,7 @@ template <typename G>
 /// c <- L^-1 c in place (forward substitution with the lower factor in g).
 template <typename G, typename V>
 inline void cholesky_forward(const G& g, int n, V& c) noexcept {
-  linalg::forward_subst(g.data(), n, leading_dimension<G>(), c.data());
+  linalg::forward_subst<linalg::SumOrder::kSequential>(g.data(), n, leading_dimension<G>(), c.data());
 }
 
 /// c <- L'^-1 c in place (back substitution with the lower factor in g).
