@@ -207,7 +207,7 @@ constexpr std::size_t kMkmpRec = 8 * f::record_reals(kMkmpInputDim, kMkmpOutputD
 /// last the kernel length against the spacing.
 Status check_tkmp_values(const std::uint8_t* d, std::size_t off, int count, const Reporter& rep) noexcept {
   namespace ti = tkmp_index;
-  const char* kField = "tkmp.hyper.length_scale";
+  constexpr const char* kField = "tkmp.hyper.length_scale";
   const double l = rd_f64(d + f::kOffTkmpHyper);
   const double span = rd_f64(d + off + static_cast<std::size_t>(count - 1) * kTkmpRec) - rd_f64(d + off);
   Status s = length_absolute(l, pl::kMinTkmpLength, pl::kMaxLengthToExtent * pl::kMaxTimeSpan, kField,
@@ -262,7 +262,7 @@ Status check_mkmp_values(const std::uint8_t* d, std::size_t off, int count, cons
     if (s == Status::kOk) s = base_pose(d, r + 8 * kMkmpInputDim, "mkmp.mu.base_position", "mkmp.mu.base_yaw", n, rep);
     if (s != Status::kOk) return s;
   }
-  const char* kField = "mkmp.hyper.length_scale";
+  constexpr const char* kField = "mkmp.hyper.length_scale";
   const double l = rd_f64(d + f::kOffMkmpHyper);
   // Absolute ceiling: kMaxLengthToExtent x the sum of the workspace box's sides (>= its diagonal, the largest
   // distance two inputs can have).

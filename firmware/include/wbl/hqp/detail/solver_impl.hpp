@@ -115,7 +115,7 @@ template <int M, typename State, typename G>
 /// At = A Z (M x r) for the level; a == nullptr: identity level (At = Z).
 template <int M, typename State>
 inline void project_task(State& s, const Eigen::Matrix<double, M, State::kN>* a) noexcept {
-  constexpr int N = State::kN;
+  constexpr int kN = State::kN;
   if (s.basis_is_selection) {
     for (int j = 0; j < s.basis_dim; ++j) {
       const int var = s.selected_var[static_cast<std::size_t>(j)];
@@ -127,18 +127,18 @@ inline void project_task(State& s, const Eigen::Matrix<double, M, State::kN>* a)
         col.coeffRef(var) = 1.0;
       }
     }
-    for (int j = s.basis_dim; j < N; ++j) s.task_in_basis.col(j).setZero();  // the fixed-size products below rely on it
+    for (int j = s.basis_dim; j < kN; ++j) s.task_in_basis.col(j).setZero();  // the fixed-size products below rely on it
     return;
   }
   for (int j = 0; j < s.basis_dim; ++j) {
     auto col = s.task_in_basis.col(j).template head<M>();
     if (a == nullptr) {
-      if constexpr (M == N) col = s.basis.col(j);
+      if constexpr (M == kN) col = s.basis.col(j);
       continue;
     }
     // A z_j as a sum of A's columns: fixed-length axpys (vectorised), no GEMV call
     col = a->col(0) * s.basis.coeff(0, j);
-    for (int k = 1; k < N; ++k) col += a->col(k) * s.basis.coeff(k, j);
+    for (int k = 1; k < kN; ++k) col += a->col(k) * s.basis.coeff(k, j);
   }
 }
 
@@ -159,7 +159,7 @@ inline void update_residual(State& s, const Eigen::Matrix<double, M, State::kN>*
 /// ones already hold those variables).
 template <typename State>
 inline void build_directions(State& s) noexcept {
-  constexpr int N = State::kN;
+  constexpr int kN = State::kN;
   if (s.basis_is_selection) {
     s.face_dim = 0;
     for (int j = 0; j < s.basis_dim; ++j)
@@ -173,7 +173,7 @@ inline void build_directions(State& s) noexcept {
   }
   s.held_qr.factor_select(s.basis_dim, w, 1e-9);
   if (s.held_qr.rank < w) {
-    std::array<int, N> keep{};
+    std::array<int, kN> keep{};
     for (int k = 0; k < s.held_qr.rank; ++k)
       keep[static_cast<std::size_t>(k)] = s.working_set[static_cast<std::size_t>(s.held_qr.perm[static_cast<std::size_t>(k)])];
     for (int c = 0; c < w; ++c) {
@@ -394,11 +394,11 @@ template <int M, typename State>
 /// Z <- Z * basis, basis = columns [c0, c0 + n) of the leading r x r block of Q of `qr` (Q applied to unit vectors).
 template <typename State, typename Qr>
 inline void shrink_z(State& s, const Qr& qr, int c0, int n) noexcept {
-  constexpr int N = State::kN;
-  using Vec = Eigen::Matrix<double, N, 1>;
+  constexpr int kN = State::kN;
+  using Vec = Eigen::Matrix<double, kN, 1>;
   if (s.basis_is_selection) {
     // Z_new = S basis: the basis columns scattered to the selected rows (in place when nothing is locked: S = I)
-    const bool identity = s.basis_dim == N;
+    const bool identity = s.basis_dim == kN;
     if (!identity) s.basis.setZero();
     for (int j = 0; j < n; ++j) {
       Vec v = Vec::Zero();
@@ -413,7 +413,7 @@ inline void shrink_z(State& s, const Qr& qr, int c0, int n) noexcept {
     s.basis_is_selection = false;
   } else {
     // Z_new = Z basis as column axpys (fixed-length columns), built aside: Z is read while it is replaced
-    Eigen::Matrix<double, N, N> zn;
+    Eigen::Matrix<double, kN, kN> zn;
     for (int j = 0; j < n; ++j) {
       Vec v = Vec::Zero();
       v.coeffRef(c0 + j) = 1.0;
@@ -432,11 +432,11 @@ inline void shrink_z(State& s, const Qr& qr, int c0, int n) noexcept {
 template <int M, typename State>
 [[nodiscard]] inline double gradient_scale(const State& s, const Eigen::Matrix<double, M, State::kN>* a,
                                            const Eigen::Matrix<double, M, 1>& b) noexcept {
-  constexpr int N = State::kN;
+  constexpr int kN = State::kN;
   const double amax = a == nullptr ? 1.0 : a->cwiseAbs().maxCoeff();
   const double bmax = b.cwiseAbs().maxCoeff();
   const double xmax = s.x.cwiseAbs().maxCoeff();
-  return static_cast<double>(M) * amax * (bmax + static_cast<double>(N) * amax * xmax) + 1e-300;
+  return static_cast<double>(M) * amax * (bmax + static_cast<double>(kN) * amax * xmax) + 1e-300;
 }
 
 /// Level setup: A Z, the residual, (selection mode, wide levels) A Z (A Z)' over all unlocked columns, and the
@@ -474,16 +474,16 @@ template <int M, typename State>
 /// a wrong guess is released by its multiplier. True if it moved x (the residual is then stale).
 template <typename State>
 [[nodiscard]] inline bool seed_working_set_from_step(State& s) noexcept {
-  constexpr int N = State::kN;
+  constexpr int kN = State::kN;
   int leaving = 0;
-  for (int i = 0; i < N; ++i) {
+  for (int i = 0; i < kN; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     if (s.locked[ui] || s.in_working_set[ui]) continue;
     const double v = s.x.coeff(i) + s.step.coeff(i);
     leaving += (v > s.hi.coeff(i) || v < s.lo.coeff(i)) ? 1 : 0;
   }
   if (leaving < 2) return false;
-  for (int i = 0; i < N; ++i) {
+  for (int i = 0; i < kN; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     if (s.locked[ui] || s.in_working_set[ui]) continue;
     const double v = s.x.coeff(i) + s.step.coeff(i);
@@ -500,12 +500,12 @@ template <typename State>
 /// (alpha < 1): that bound is then held (added to W).
 template <typename State>
 [[nodiscard]] inline bool move_to_first_blocking_bound(State& s) noexcept {
-  constexpr int N = State::kN;
+  constexpr int kN = State::kN;
   const double thr = 1e-12 * s.step.cwiseAbs().maxCoeff();
   double alpha = 1.0;
   int block = -1;
   std::int8_t block_side = 0;
-  for (int i = 0; i < N; ++i) {
+  for (int i = 0; i < kN; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     if (s.locked[ui] || s.in_working_set[ui]) continue;
     const double di = s.step.coeff(i);
@@ -525,7 +525,7 @@ template <typename State>
       }
     }
   }
-  for (int i = 0; i < N; ++i) {
+  for (int i = 0; i < kN; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     if (s.locked[ui] || s.in_working_set[ui]) continue;  // held variables stay exactly on their bound
     const double v = s.x.coeff(i) + alpha * s.step.coeff(i);

@@ -230,10 +230,10 @@ bool WBL_KMP::build_system(System& sys, double lambda, const Reference& referenc
   // Lower triangle of A = K + lambda Sigma, block by block; blocks beyond the cutoff are exact zeros.
   for (int j = 0; j < count_; ++j) {
     for (int i = j; i < count_; ++i) {
-      const Input& si_ = s_[static_cast<std::size_t>(i)];
-      const Input& sj_ = s_[static_cast<std::size_t>(j)];
-      const bool far = sq_dist(si_, sj_) > cutoff_ * cutoff_;
-      OutputCov blk = far ? OutputCov::Zero() : kext(si_, sj_);
+      const Input& si = s_[static_cast<std::size_t>(i)];
+      const Input& sj = s_[static_cast<std::size_t>(j)];
+      const bool far = sq_dist(si, sj) > cutoff_ * cutoff_;
+      OutputCov blk = far ? OutputCov::Zero() : kext(si, sj);
       if (i == j) blk += sys.lambda * reference.points[static_cast<std::size_t>(i)].sigma;
       for (int c = 0; c < O; ++c)
         for (int r = 0; r < O; ++r)
@@ -327,7 +327,7 @@ Status WBL_KMP::predict_mean(const Input& s, Output& mean, QueryInfo* info) cons
   if (!initialized_) return Status::kNotInitialized;
   if (!kmp_detail::all_finite(s)) return Status::kInvalidArgument;
   QueryInfo qi{};
-  Input q = s;
+  Input q = s;  // NOLINT(performance-unnecessary-copy-initialization): clamped in place below when I == 1
   if constexpr (I == 1) {
     if (q.coeff(0) < in_min_.coeff(0) || q.coeff(0) > in_max_.coeff(0)) {
       qi.clamped = true;
@@ -348,7 +348,7 @@ Status WBL_KMP::predict(const Input& s, Output& mean, OutputCov& cov, QueryInfo*
   QueryInfo qi{};
   const Status st = predict_mean(s, mean, &qi);
   if (st != Status::kOk) return st;
-  Input q = s;
+  Input q = s;  // NOLINT(performance-unnecessary-copy-initialization): clamped in place below when I == 1
   if constexpr (I == 1) q.coeffRef(0) = std::clamp(q.coeff(0), in_min_.coeff(0), in_max_.coeff(0));
   const System& sys = cov_system();
   // The query point as a fully observed virtual via: k*^T = B_q.
@@ -440,8 +440,8 @@ void WBL_KMP::mul_linv_b(const System& sys, const SlotData* const* slots, double
           const int d = r < P ? r : r - P;
           const double vp = r < P ? ks[tu].k : ks[tu].ka;
           const double vv = r < P ? ks[tu].kb : ks[tu].kab;
-          const int cp = sl.compact[static_cast<std::size_t>(d)];
-          const int cv = sl.compact[static_cast<std::size_t>(P + d)];
+          const std::int8_t cp = sl.compact[static_cast<std::size_t>(d)];
+          const std::int8_t cv = sl.compact[static_cast<std::size_t>(P + d)];
           if (cp >= 0 && cv >= 0) {
             detail::axpy2(out_col(cp), vp, out_col(cv), vv, col, len);
           } else if (cp >= 0) {
@@ -450,7 +450,7 @@ void WBL_KMP::mul_linv_b(const System& sys, const SlotData* const* slots, double
             detail::axpy(out_col(cv), vv, col, len);
           }
         } else {
-          const int c = sl.compact[static_cast<std::size_t>(r)];
+          const std::int8_t c = sl.compact[static_cast<std::size_t>(r)];
           if (c >= 0) detail::axpy(out_col(c), ks[tu].k, col, len);
         }
       }
@@ -470,7 +470,7 @@ void WBL_KMP::bt_times(const SlotData& a, const double* x, int columns, double* 
         P == 0 ? KernelScalars{std::exp(-d2 * inv_2l2_), 0.0, 0.0, 0.0} : scalars(si.coeff(0) - a.s.coeff(0));
     const std::size_t row0 = static_cast<std::size_t>(i) * O;
     for (int ci = 0; ci < a.m; ++ci) {
-      const int c = a.obs[static_cast<std::size_t>(ci)];
+      const std::int8_t c = a.obs[static_cast<std::size_t>(ci)];
       // Non-zeros of column c of B_a in block i: rows (r1, v1) and optionally (r2, v2).
       int r1 = c, r2 = -1;
       double v1 = ks.k, v2 = 0.0;
