@@ -7,24 +7,24 @@
 namespace wbl {
 
 // ---- Robot ---------------------------------------------------------------------------------------------------------
-inline constexpr int kBaseDof = 3;              ///< holonomic base: x [m], y [m], yaw [rad] (world frame)
-inline constexpr int kArmDof = 7;               ///< Franka Panda joints
-inline constexpr int kDof = kBaseDof + kArmDof; ///< whole-body joint vector q = [q_b; q_a]
-inline constexpr int kTaskDim = 6;              ///< EE task: linear (3) + angular (3)
+inline constexpr int kBaseDof = 3;               ///< holonomic base: x [m], y [m], yaw [rad] (world frame)
+inline constexpr int kArmDof = 7;                ///< Franka Panda joints
+inline constexpr int kDof = kBaseDof + kArmDof;  ///< whole-body joint vector q = [q_b; q_a]
+inline constexpr int kTaskDim = 6;               ///< EE task: linear (3) + angular (3)
 
 // ---- Control loop ---------------------------------------------------------------------------------------------------
-inline constexpr std::uint32_t kControlPeriodUs = 1000; ///< 1 kHz (paper §3.2.1: dt = 0.001 s)
+inline constexpr std::uint32_t kControlPeriodUs = 1000;  ///< 1 kHz (paper §3.2.1: dt = 0.001 s)
 inline constexpr double kControlPeriodS = 1e-3;
 
 // ---- HQP (paper §2.3): level 1 = EE CLIK, level 2 = base tracking (3) + arm posture (7) -------------------------
-inline constexpr int kHqpLevel1Rows = kTaskDim;           ///< CLIK rows (eq. 5)
-inline constexpr int kHqpLevel2Rows = kBaseDof + kArmDof; ///< H_b + H_a rows (eq. 7)
+inline constexpr int kHqpLevel1Rows = kTaskDim;            ///< CLIK rows (eq. 5)
+inline constexpr int kHqpLevel2Rows = kBaseDof + kArmDof;  ///< H_b + H_a rows (eq. 7)
 
 // ---- T-KMP: time -> xi = [EE position (3), EE velocity (3), base pose x, y, yaw (3)] ----------------------------
 inline constexpr int kTkmpInputDim = 1;
 inline constexpr int kTkmpOutputDim = 9;
-inline constexpr int kTkmpReferenceCapacity = 128; ///< max GMR reference points {s_n, mu_n, Sigma_n}
-inline constexpr int kTkmpViaCapacity = 8;         ///< max simultaneously active via-points
+inline constexpr int kTkmpReferenceCapacity = 128;  ///< max GMR reference points {s_n, mu_n, Sigma_n}
+inline constexpr int kTkmpViaCapacity = 8;          ///< max simultaneously active via-points
 
 // ---- M-KMP: EE position (3) -> base pose (3) -------------------------------------------------------------------
 inline constexpr int kMkmpInputDim = 3;

@@ -7,10 +7,10 @@
 namespace wbl {
 
 struct ReferenceSample {
-  double t = 0.0;                          ///< [s] reference time (T-KMP input)
-  Vec3 ee_position = Vec3::Zero();         ///< x_d [m], frame W
-  Vec3 ee_velocity = Vec3::Zero();         ///< dx_d [m/s], frame W
-  BaseVec base_pose = BaseVec::Zero();     ///< q_b,d = [x m, y m, yaw rad], frame W
+  double t = 0.0;                       ///< [s] reference time (T-KMP input)
+  Vec3 ee_position = Vec3::Zero();      ///< x_d [m], frame W
+  Vec3 ee_velocity = Vec3::Zero();      ///< dx_d [m/s], frame W
+  BaseVec base_pose = BaseVec::Zero();  ///< q_b,d = [x m, y m, yaw rad], frame W
 };
 
 }  // namespace wbl

@@ -6,6 +6,8 @@
 
 namespace wbl {
 
+// clang-format 14 mangles an attributed enum (llvm-project#55457)
+// clang-format off
 enum class [[nodiscard]] Status : std::int8_t {
   kOk = 0,               ///< done
   kInvalidArgument,      ///< NaN/Inf or an out-of-range value in an input; nothing was changed
@@ -24,6 +26,7 @@ enum class [[nodiscard]] Status : std::int8_t {
   kIoError,              ///< the OS/HAL reported an error
   kBusy,                 ///< resource temporarily unavailable (e.g. CAN TX queue full after bounded retries)
 };
+// clang-format on
 
 /// Human-readable name for logs; constexpr and allocation-free.
 [[nodiscard]] constexpr const char* to_string(Status s) noexcept {

@@ -2,13 +2,15 @@
 
 #include <algorithm>
 
+#include "wbl/index.hpp"
+
 namespace wbl::control {
 
 BaseObstacleBoxResult tighten_base_box(const CollisionRows& rows, BaseVec& lo, BaseVec& hi) noexcept {
   BaseObstacleBoxResult r;
   const int n = std::min(rows.count, kHqpMaxInequalityRows);
   for (int k = 0; k < n; ++k) {
-    if (rows.info[static_cast<std::size_t>(k)].body != CollisionBody::kBase) continue;
+    if (rows.info[to_index(k)].body != CollisionBody::kBase) continue;
     const BaseVec c = rows.c.row(k).head<kBaseDof>().transpose();
     const double d = rows.d.coeff(k);
     double best = 0.0, worst = 0.0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "wbl/index.hpp"
 #include "wbl/world/distance.hpp"
 
 namespace wbl::control {
@@ -21,7 +22,7 @@ constexpr double kTickS = kControlPeriodS;
 constexpr std::array<int, kCollisionPointCount> kPointFrame{3, 4, 6, kArmDof, kArmDof + 1};
 
 [[nodiscard]] const VelocityDamper& damper(const CollisionRowsConfig& c, CollisionBody body) noexcept {
-  return body == CollisionBody::kBase ? c.base : c.points[static_cast<std::size_t>(body) - 1];
+  return body == CollisionBody::kBase ? c.base : c.points[to_index(body) - 1];
 }
 
 }  // namespace
@@ -53,11 +54,11 @@ void CollisionRowBuilder::offer(const Candidate& c) noexcept {
     --kept_count_;
   }
   int i = kept_count_;
-  while (i > 0 && c.key < kept_[static_cast<std::size_t>(i - 1)].key) {
-    kept_[static_cast<std::size_t>(i)] = kept_[static_cast<std::size_t>(i - 1)];
+  while (i > 0 && c.key < kept_[to_index(i - 1)].key) {
+    kept_[to_index(i)] = kept_[to_index(i - 1)];
     --i;
   }
-  kept_[static_cast<std::size_t>(i)] = c;
+  kept_[to_index(i)] = c;
   ++kept_count_;
 }
 
@@ -83,7 +84,7 @@ Status CollisionRowBuilder::build(const BaseVec& base_pose, const kinematics::Ar
   const VelocityDamper& bd = config_.base;
   const double half_diagonal = 0.5 * std::hypot(config_.footprint.length, config_.footprint.width);
   for (int o = 0; o < map.count; ++o) {
-    const world::Obstacle& box = map.boxes[static_cast<std::size_t>(o)];
+    const world::Obstacle& box = map.boxes[to_index(o)];
     // Cull: the footprint lies within half its diagonal of the base origin.
     const double gx = std::max({box.x_min - base_pose.coeff(0), 0.0, base_pose.coeff(0) - box.x_max});
     const double gy = std::max({box.y_min - base_pose.coeff(1), 0.0, base_pose.coeff(1) - box.y_max});
@@ -100,32 +101,32 @@ Status CollisionRowBuilder::build(const BaseVec& base_pose, const kinematics::Ar
     for (int pass = 0; pass < config_.base_rows_per_obstacle; ++pass) {
       int best = -1;
       for (int k = 0; k < world::kFootprintVertexPairs; ++k) {
-        const world::FootprintDistance& p = pairs[static_cast<std::size_t>(k)];
+        const world::FootprintDistance& p = pairs[to_index(k)];
         if (!(p.distance < bd.influence)) continue;
         bool duplicate = false;  // the same contact seen from both sides (corner against corner)
         for (int j = 0; j < n; ++j) {
-          const world::FootprintDistance& q = pairs[static_cast<std::size_t>(chosen[static_cast<std::size_t>(j)])];
-          duplicate = duplicate || chosen[static_cast<std::size_t>(j)] == k ||
+          const world::FootprintDistance& q = pairs[to_index(chosen[to_index(j)])];
+          duplicate = duplicate || chosen[to_index(j)] == k ||
                       ((q.on_robot - p.on_robot).squaredNorm() < 1e-18 &&
                        (q.on_obstacle - p.on_obstacle).squaredNorm() < 1e-18);
         }
         if (duplicate) continue;
-        if (best < 0 || p.distance < pairs[static_cast<std::size_t>(best)].distance) best = k;
+        if (best < 0 || p.distance < pairs[to_index(best)].distance) best = k;
       }
       if (best < 0) break;
-      chosen[static_cast<std::size_t>(n++)] = best;
-      const world::FootprintDistance& p = pairs[static_cast<std::size_t>(best)];
+      chosen[to_index(n++)] = best;
+      const world::FootprintDistance& p = pairs[to_index(best)];
       offer(Candidate{p.distance - bd.security, p.distance, p.gradient, CollisionBody::kBase,
                       static_cast<std::int8_t>(o), static_cast<std::int8_t>(best)});
     }
   }
   // Arm points against tables (and walls).
   for (int k = 0; config_.arm_points && k < kCollisionPointCount; ++k) {
-    const VelocityDamper& pd = config_.points[static_cast<std::size_t>(k)];
-    const auto frame = static_cast<std::size_t>(kPointFrame[static_cast<std::size_t>(k)]);
+    const VelocityDamper& pd = config_.points[to_index(k)];
+    const auto frame = to_index(kPointFrame[to_index(k)]);
     const Vec3 p = r_in_w.position + r_in_w.rotation * frames_r[frame].position;
     for (int o = 0; o < map.count; ++o) {
-      const world::Obstacle& box = map.boxes[static_cast<std::size_t>(o)];
+      const world::Obstacle& box = map.boxes[to_index(o)];
       if (box.kind == world::ObstacleKind::kWall && !config_.points_vs_walls) continue;
       const world::PointDistance d = world::point_distance(p, box);
       if (!(d.distance < pd.influence)) continue;
@@ -142,7 +143,7 @@ Status CollisionRowBuilder::build(const BaseVec& base_pose, const kinematics::Ar
   out.dropped = dropped_;
   const Vec3 base_origin(base_pose.coeff(0), base_pose.coeff(1), 0.0);
   for (int i = 0; i < kept_count_; ++i) {
-    const Candidate& c = kept_[static_cast<std::size_t>(i)];
+    const Candidate& c = kept_[to_index(i)];
     const VelocityDamper& dm = damper(config_, c.body);
     auto row = out.c.row(i);
     if (c.body == CollisionBody::kBase) {
@@ -150,8 +151,8 @@ Status CollisionRowBuilder::build(const BaseVec& base_pose, const kinematics::Ar
     } else {
       // Point Jacobian of an arm frame's origin, frame W: base translation, base yaw about z through the base
       // origin, and joint j (about frame j's z through its origin) for the joints before the point's frame.
-      const int frame = kPointFrame[static_cast<std::size_t>(static_cast<int>(c.body) - 1)];
-      const Vec3 p = r_in_w.position + r_in_w.rotation * frames_r[static_cast<std::size_t>(frame)].position;
+      const int frame = kPointFrame[to_index(static_cast<int>(c.body) - 1)];
+      const Vec3 p = r_in_w.position + r_in_w.rotation * frames_r[to_index(frame)].position;
       const Vec3& n = c.direction;
       const Vec3 arm = p - base_origin;
       row.coeffRef(0) = -n.coeff(0);
@@ -159,14 +160,14 @@ Status CollisionRowBuilder::build(const BaseVec& base_pose, const kinematics::Ar
       row.coeffRef(2) = -(n.coeff(1) * arm.coeff(0) - n.coeff(0) * arm.coeff(1));  // n . (z x arm)
       const int joints = frame < kArmDof ? frame : kArmDof;
       for (int j = 0; j < joints; ++j) {
-        const kinematics::Pose& fj = frames_r[static_cast<std::size_t>(j)];
+        const kinematics::Pose& fj = frames_r[to_index(j)];
         const Vec3 axis = r_in_w.rotation * fj.rotation.col(2);
         const Vec3 origin = r_in_w.position + r_in_w.rotation * fj.position;
         row.coeffRef(kBaseDof + j) = -n.dot(axis.cross(p - origin));
       }
     }
     out.d.coeffRef(i) = dm.gain * (c.distance - dm.security) / (dm.influence - dm.security);
-    out.info[static_cast<std::size_t>(i)] = CollisionRowInfo{c.body, c.obstacle, c.feature, c.distance};
+    out.info[to_index(i)] = CollisionRowInfo{c.body, c.obstacle, c.feature, c.distance};
   }
   return Status::kOk;
 }

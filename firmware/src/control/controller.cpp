@@ -7,6 +7,7 @@
 #include "wbl/control/level2_target.hpp"
 #include "wbl/control/rotation.hpp"
 #include "wbl/eigen_guard.hpp"
+#include "wbl/index.hpp"
 #include "wbl/kinematics/mobile_base.hpp"
 #include "wbl/kinematics/panda.hpp"
 
@@ -15,7 +16,6 @@ namespace {
 
 namespace panda = kinematics::panda;
 namespace mobile_base = kinematics::mobile_base;
-
 
 bool base_state_finite(const hal::BaseState& b) noexcept {
   return std::isfinite(b.x) && std::isfinite(b.y) && std::isfinite(b.yaw) && std::isfinite(b.vx) &&
@@ -130,8 +130,7 @@ ControllerConfigError first_config_error(const ControllerConfig& c) noexcept {
       fails(positive_problem(c.posture_weight), "posture_weight")) {
     return e;
   }
-  const bool target_known =
-      c.level2_target == Level2Target::kBrakeAware || c.level2_target == Level2Target::kOneStep;
+  const bool target_known = c.level2_target == Level2Target::kBrakeAware || c.level2_target == Level2Target::kOneStep;
   if (fails(target_known ? Problem::kNone : Problem::kUnknownValue, "level2_target")) return e;
   if (fails(range_problem(c.level2_gain, c.level2_gain > 0.0 && c.level2_gain * c.dt <= 1.0), "level2_gain")) {
     return e;
@@ -152,7 +151,7 @@ ControllerConfigError first_config_error(const ControllerConfig& c) noexcept {
 ArmVec arm_vec(const hal::ArmArray& a) noexcept { return Eigen::Map<const ArmVec>(a.data()); }
 
 void write_arm_array(const ArmVec& v, hal::ArmArray& a) noexcept {
-  for (int i = 0; i < kArmDof; ++i) a[static_cast<std::size_t>(i)] = v.coeff(i);
+  for (int i = 0; i < kArmDof; ++i) a[to_index(i)] = v.coeff(i);
 }
 
 }  // namespace
@@ -166,11 +165,11 @@ JointLimits JointLimits::panda_on_mobile_base() noexcept {
   constexpr double kAxisScale = 0.70710678118654752440;
   for (int i = 0; i < kBaseDof; ++i) {
     const double s = (i < 2) ? kAxisScale : 1.0;
-    l.dq_max[i] = s * mobile_base::kVelMax[static_cast<std::size_t>(i)];
-    l.ddq_max[i] = s * mobile_base::kAccMax[static_cast<std::size_t>(i)];
+    l.dq_max[i] = s * mobile_base::kVelMax[to_index(i)];
+    l.ddq_max[i] = s * mobile_base::kAccMax[to_index(i)];
   }
   for (int i = 0; i < kArmDof; ++i) {
-    const auto k = static_cast<std::size_t>(i);
+    const auto k = to_index(i);
     l.q_min[i] = panda::kQMin[k];
     l.q_max[i] = panda::kQMax[k];
     l.dq_max[kBaseDof + i] = panda::kDqMax[k];

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "wbl/index.hpp"
 #include "wbl/kinematics/panda.hpp"
 #include "wbl/kinematics/whole_body.hpp"
 
@@ -36,8 +37,8 @@ void gravity_torque(const GravityModel& model, const kinematics::ArmFrames& fram
   double mass = model.load.mass;
   Vec3 moment = model.load.mass * (flange.position + flange.rotation * model.load.com);
   for (int j = kArmDof - 1; j >= 0; --j) {
-    const kinematics::Pose& f = frames[static_cast<std::size_t>(j)];
-    const BodyMass& link = model.links[static_cast<std::size_t>(j)];
+    const kinematics::Pose& f = frames[to_index(j)];
+    const BodyMass& link = model.links[to_index(j)];
     mass += link.mass;
     moment += link.mass * (f.position + f.rotation * link.com);
     const Vec3 r = moment - mass * f.position;

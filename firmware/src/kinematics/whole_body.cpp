@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "wbl/index.hpp"
 #include "wbl/kinematics/panda.hpp"
 
 namespace wbl::kinematics {
@@ -15,7 +16,7 @@ inline void mdh_step(const panda::MdhRow& row, double theta, Pose& frame) noexce
   const double ca = row.cos_alpha;
   const double sa = row.sin_alpha;
   Mat3 local;
-  local << ct, -st, 0.0,  //
+  local << ct, -st, 0.0,      //
       ca * st, ca * ct, -sa,  //
       sa * st, sa * ct, ca;
   const Vec3 offset(row.a, -sa * row.d, ca * row.d);
@@ -55,8 +56,8 @@ Status validate(const MountConfig& mount) noexcept {
 void arm_frames(const ArmVec& q_arm, ArmFrames& frames) noexcept {
   Pose frame;  // R itself
   for (int i = 0; i < kArmDof; ++i) {
-    mdh_step(panda::kMdh[static_cast<std::size_t>(i)], q_arm.coeff(i), frame);
-    frames[static_cast<std::size_t>(i)] = frame;
+    mdh_step(panda::kMdh[to_index(i)], q_arm.coeff(i), frame);
+    frames[to_index(i)] = frame;
   }
   flange_from_link7(frames[kArmDof - 1], frames[kArmDof]);
   tcp_from_flange(frames[kArmDof], frames[kArmDof + 1]);
@@ -65,7 +66,7 @@ void arm_frames(const ArmVec& q_arm, ArmFrames& frames) noexcept {
 void arm_pose(const ArmVec& q_arm, Tip tip, Pose& tip_in_r) noexcept {
   Pose frame;
   for (int i = 0; i < kArmDof; ++i) {
-    mdh_step(panda::kMdh[static_cast<std::size_t>(i)], q_arm.coeff(i), frame);
+    mdh_step(panda::kMdh[to_index(i)], q_arm.coeff(i), frame);
   }
   Pose flange;
   flange_from_link7(frame, flange);
@@ -83,7 +84,7 @@ void arm_pose_jacobian_frames(const ArmVec& q_arm, Tip tip, Pose& tip_in_r, ArmJ
   tip_in_r = (tip == Tip::kFlange) ? frames[kArmDof] : frames[kArmDof + 1];
   // Joint i turns about z_i of MDH frame i through that frame's origin: column = [z_i x (p_tip - p_i); z_i].
   for (int i = 0; i < kArmDof; ++i) {
-    const Pose& f = frames[static_cast<std::size_t>(i)];
+    const Pose& f = frames[to_index(i)];
     const Vec3 z = f.rotation.col(2);
     jac_r.col(i).head<3>() = z.cross(tip_in_r.position - f.position);
     jac_r.col(i).tail<3>() = z;
@@ -100,8 +101,7 @@ void arm_base_pose(const MountConfig& mount, const BaseVec& q_base, Pose& r_in_w
   const double c = std::cos(q_base.coeff(2));
   const double s = std::sin(q_base.coeff(2));
   r_in_w.rotation << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
-  r_in_w.position << q_base.coeff(0) + c * mount.x - s * mount.y, q_base.coeff(1) + s * mount.x + c * mount.y,
-      mount.z;
+  r_in_w.position << q_base.coeff(0) + c * mount.x - s * mount.y, q_base.coeff(1) + s * mount.x + c * mount.y, mount.z;
 }
 
 void pose(const MountConfig& mount, const JointVec& q, Tip tip, Pose& tip_in_w) noexcept {

@@ -18,8 +18,8 @@ WBL_KMP_HOT void axpy(double* __restrict y, double a, const double* __restrict x
   for (int i = 0; i < n; ++i) y[i] += a * x[i];
 }
 
-WBL_KMP_HOT void axpy2(double* __restrict y0, double a0, double* __restrict y1, double a1,
-                       const double* __restrict x, int n) noexcept {
+WBL_KMP_HOT void axpy2(double* __restrict y0, double a0, double* __restrict y1, double a1, const double* __restrict x,
+                       int n) noexcept {
   for (int i = 0; i < n; ++i) {
     const double xi = x[i];
     y0[i] += a0 * xi;

@@ -1,8 +1,8 @@
 // The project's two KMPs, instantiated once so the firmware symbol gate sees the real code (kmp.hpp declares them
 // extern). Other sizes (tests, benchmarks) instantiate implicitly from the header.
-#include "wbl/kmp/kmp.hpp"
-
 #include <type_traits>
+
+#include "wbl/kmp/kmp.hpp"
 
 namespace wbl::kmp {
 

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "wbl/index.hpp"
+
 namespace wbl::kmp {
 
 namespace {
@@ -120,8 +122,7 @@ Status ReactiveReference::commit(Tkmp::Edit* edits, int count, ViaId* ids) noexc
 Status ReactiveReference::set_goal(double t_now, const Goal& goal, GoalResult* result) noexcept {
   if (tkmp_ == nullptr) return Status::kNotInitialized;
   if (goal.id < 0 || goal.id >= kReactiveGoalCapacity) return Status::kInvalidArgument;
-  if (!std::isfinite(t_now) || !std::isfinite(goal.t_via) || !finite3(goal.ee_position) ||
-      !finite3(goal.ee_velocity)) {
+  if (!std::isfinite(t_now) || !std::isfinite(goal.t_via) || !finite3(goal.ee_position) || !finite3(goal.ee_velocity)) {
     return Status::kInvalidArgument;
   }
   if (goal.velocity != GoalVelocity::kDontCare && goal.velocity != GoalVelocity::kGiven) {
@@ -142,8 +143,8 @@ Status ReactiveReference::set_goal(double t_now, const Goal& goal, GoalResult* r
     if (ms != Status::kOk) return ms;
   }
   if (!std::isfinite(goal.base_settle) || goal.base_settle < 0.0) return Status::kInvalidArgument;
-  const ViaId old = goal_via_[static_cast<std::size_t>(goal.id)];
-  const ViaId old_settle = settle_via_[static_cast<std::size_t>(goal.id)];
+  const ViaId old = goal_via_[to_index(goal.id)];
+  const ViaId old_settle = settle_via_[to_index(goal.id)];
   // Continuity at t_now, in the same atomic update. The goal's old settle via-point is handled first and the anchor
   // edit before the goal, so that neither kUpsert matches a via-point this update replaces (the anchor never meets
   // the old settle point, the goal never the old or the new anchor: anchor_min_separation).
@@ -152,8 +153,8 @@ Status ReactiveReference::set_goal(double t_now, const Goal& goal, GoalResult* r
   bool old_at_now = false;
   if (old != kNoVia) {
     Tkmp::Via ov;
-    old_at_now = tkmp_->get_via(old, ov) == Status::kOk &&
-                 std::abs(ov.s.coeff(0) - t_now) < config_.anchor_min_separation;
+    old_at_now =
+        tkmp_->get_via(old, ov) == Status::kOk && std::abs(ov.s.coeff(0) - t_now) < config_.anchor_min_separation;
   }
   Tkmp::Edit ae{};
   bool anchored = false;
@@ -191,24 +192,24 @@ Status ReactiveReference::set_goal(double t_now, const Goal& goal, GoalResult* r
   const int added = (anchored && ae.kind == ViaEditKind::kUpsert ? 1 : 0) + (ge.kind == ViaEditKind::kUpsert ? 1 : 0);
   const int without_settle = tkmp_->via_count() + added - (old_settle != kNoVia ? 1 : 0);
   const bool settle = goal.base_settle >= config_.anchor_min_separation &&
-                      t_settle - t_now >= config_.anchor_min_separation &&
-                      without_settle + 1 <= Tkmp::kViaCapacity && time_free(t_settle, old, old_settle);
+                      t_settle - t_now >= config_.anchor_min_separation && without_settle + 1 <= Tkmp::kViaCapacity &&
+                      time_free(t_settle, old, old_settle);
   int evicted = -1;
   if (without_settle > Tkmp::kViaCapacity) {
     for (int k = 0; k < kReactiveGoalCapacity && evicted < 0; ++k)
-      if (k != goal.id && settle_via_[static_cast<std::size_t>(k)] != kNoVia) evicted = k;
+      if (k != goal.id && settle_via_[to_index(k)] != kNoVia) evicted = k;
   }
   std::array<Tkmp::Edit, 4> edits{};
   int n = 0;
   if (evicted >= 0) {
     edits[0].kind = ViaEditKind::kRemove;
-    edits[0].target = settle_via_[static_cast<std::size_t>(evicted)];
+    edits[0].target = settle_via_[to_index(evicted)];
     ++n;
   }
   int settle_edit = -1;
   if (settle || old_settle != kNoVia) {
     settle_edit = n;
-    Tkmp::Edit& se = edits[static_cast<std::size_t>(n++)];
+    Tkmp::Edit& se = edits[to_index(n++)];
     se.target = old_settle;
     if (settle) {
       se.kind = old_settle != kNoVia ? ViaEditKind::kReplace : ViaEditKind::kUpsert;
@@ -223,22 +224,22 @@ Status ReactiveReference::set_goal(double t_now, const Goal& goal, GoalResult* r
     }
   }
   const int anchor_edit = anchored ? n : -1;
-  if (anchored) edits[static_cast<std::size_t>(n++)] = ae;
+  if (anchored) edits[to_index(n++)] = ae;
   const int goal_edit = n;
-  edits[static_cast<std::size_t>(n++)] = ge;
+  edits[to_index(n++)] = ge;
   // Step 5: re-solve (Schur update against the learned base system).
   std::array<ViaId, 4> ids{};
   const Status st = commit(edits.data(), n, ids.data());
   if (st != Status::kOk) return st;
-  goal_via_[static_cast<std::size_t>(goal.id)] = ids[static_cast<std::size_t>(goal_edit)];
-  settle_via_[static_cast<std::size_t>(goal.id)] = settle ? ids[static_cast<std::size_t>(settle_edit)] : kNoVia;
-  if (evicted >= 0) settle_via_[static_cast<std::size_t>(evicted)] = kNoVia;
-  if (anchored) anchor_via_ = ids[static_cast<std::size_t>(anchor_edit)];
+  goal_via_[to_index(goal.id)] = ids[to_index(goal_edit)];
+  settle_via_[to_index(goal.id)] = settle ? ids[to_index(settle_edit)] : kNoVia;
+  if (evicted >= 0) settle_via_[to_index(evicted)] = kNoVia;
+  if (anchored) anchor_via_ = ids[to_index(anchor_edit)];
   if (result != nullptr) {
     result->base_pose = base;
     result->base_outside_demos = minfo.outside_span;
     result->anchored = anchored;
-    result->via = ids[static_cast<std::size_t>(goal_edit)];
+    result->via = ids[to_index(goal_edit)];
     result->settled = settle;
   }
   return Status::kOk;
@@ -247,9 +248,9 @@ Status ReactiveReference::set_goal(double t_now, const Goal& goal, GoalResult* r
 Status ReactiveReference::clear_goal(double t_now, int id) noexcept {
   if (tkmp_ == nullptr) return Status::kNotInitialized;
   if (id < 0 || id >= kReactiveGoalCapacity || !std::isfinite(t_now)) return Status::kInvalidArgument;
-  const ViaId old = goal_via_[static_cast<std::size_t>(id)];
+  const ViaId old = goal_via_[to_index(id)];
   if (old == kNoVia) return Status::kNotFound;
-  const ViaId old_settle = settle_via_[static_cast<std::size_t>(id)];
+  const ViaId old_settle = settle_via_[to_index(id)];
   std::array<Tkmp::Edit, 3> edits{};
   int n = 0;
   edits[0].kind = ViaEditKind::kRemove;
@@ -262,7 +263,7 @@ Status ReactiveReference::clear_goal(double t_now, int id) noexcept {
   }
   int anchor_edit = -1;
   if (anchor_allowed(t_now, old, old_settle)) {
-    Tkmp::Edit& ae = edits[static_cast<std::size_t>(n)];
+    Tkmp::Edit& ae = edits[to_index(n)];
     const Status as = make_anchor(t_now, ae.via);
     if (as != Status::kOk) return as;
     ae.kind = anchor_via_ != kNoVia ? ViaEditKind::kReplace : ViaEditKind::kUpsert;
@@ -272,9 +273,9 @@ Status ReactiveReference::clear_goal(double t_now, int id) noexcept {
   std::array<ViaId, 3> ids{};
   const Status st = commit(edits.data(), n, ids.data());
   if (st != Status::kOk) return st;
-  goal_via_[static_cast<std::size_t>(id)] = kNoVia;
-  settle_via_[static_cast<std::size_t>(id)] = kNoVia;
-  if (anchor_edit >= 0) anchor_via_ = ids[static_cast<std::size_t>(anchor_edit)];
+  goal_via_[to_index(id)] = kNoVia;
+  settle_via_[to_index(id)] = kNoVia;
+  if (anchor_edit >= 0) anchor_via_ = ids[to_index(anchor_edit)];
   return Status::kOk;
 }
 
@@ -296,7 +297,7 @@ Status ReactiveReference::sample(double t, ReferenceSample& out, QueryInfo* info
 
 bool ReactiveReference::goal_active(int id) const noexcept {
   if (tkmp_ == nullptr || id < 0 || id >= kReactiveGoalCapacity) return false;
-  const ViaId h = goal_via_[static_cast<std::size_t>(id)];
+  const ViaId h = goal_via_[to_index(id)];
   Tkmp::Via tmp;
   return h != kNoVia && tkmp_->get_via(h, tmp) == Status::kOk;
 }

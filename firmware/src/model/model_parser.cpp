@@ -1,7 +1,9 @@
-#include <Eigen/Cholesky>
 #include <bit>
 #include <cmath>
 
+#include <Eigen/Cholesky>
+
+#include "wbl/index.hpp"
 #include "wbl/model/crc32.hpp"
 #include "wbl/model/model.hpp"
 #include "wbl/model/model_format.hpp"
@@ -80,10 +82,10 @@ template <int I, int O>
 Status check_records(const std::uint8_t* d, std::size_t off, int count, bool increasing, const char* name_s,
                      const char* name_mu, const char* name_sigma, const Reporter& rep) noexcept {
   constexpr std::size_t kRec = 8 * f::record_reals(I, O);
-  constexpr std::size_t kTri = static_cast<std::size_t>(O) * (O + 1) / 2;
+  constexpr std::size_t kTri = to_index(O) * (O + 1) / 2;
   double prev = 0.0;
   for (int n = 0; n < count; ++n) {
-    const std::size_t r = off + static_cast<std::size_t>(n) * kRec;
+    const std::size_t r = off + to_index(n) * kRec;
     std::size_t bad = 0;
     if (!all_finite(d, r, I, bad)) {
       return rep.fail(Status::kInvalidArgument, ModelProblem::kNonFinite, name_s, bad, 0, rd_f64(d + bad), n);
@@ -105,17 +107,16 @@ Status check_records(const std::uint8_t* d, std::size_t off, int count, bool inc
     read_sigma<O>(d + r + 8 * (I + O), sigma);
     const Eigen::LLT<Eigen::Matrix<double, O, O>> llt(sigma);
     if (llt.info() != Eigen::Success) {
-      return rep.fail(Status::kInvalidArgument, ModelProblem::kNotPositiveDefinite, name_sigma, r + 8 * (I + O), 0,
-                      0, n);
+      return rep.fail(Status::kInvalidArgument, ModelProblem::kNotPositiveDefinite, name_sigma, r + 8 * (I + O), 0, 0,
+                      n);
     }
     // Variances in their plausible range (diagonal entry (k, k) is upper-triangle entry k O - k (k - 1) / 2).
     for (int k = 0; k < O; ++k) {
       const double v = sigma(k, k);
       if (!plausible::in_range(v, plausible::kMinVariance, plausible::kMaxVariance)) {
-        const std::size_t tri = static_cast<std::size_t>(k * O - k * (k - 1) / 2);
-        return rep.fail(Status::kInvalidArgument, ModelProblem::kImplausibleValue, name_sigma,
-                        r + 8 * (I + O + tri), v < plausible::kMinVariance ? plausible::kMinVariance
-                                                                           : plausible::kMaxVariance, v, n);
+        const std::size_t tri = to_index(k * O - k * (k - 1) / 2);
+        return rep.fail(Status::kInvalidArgument, ModelProblem::kImplausibleValue, name_sigma, r + 8 * (I + O + tri),
+                        v < plausible::kMinVariance ? plausible::kMinVariance : plausible::kMaxVariance, v, n);
       }
     }
     // cond_2(S) <= trace(S) trace(S^-1), and trace(S^-1) = ||L^-1||_F^2 for S = L L^T.
@@ -132,8 +133,8 @@ template <int I, int O, int C>
 void decode_records(const std::uint8_t* d, std::size_t off, int count, kmp::ReferenceSet<I, O, C>& out) noexcept {
   constexpr std::size_t kRec = 8 * f::record_reals(I, O);
   for (int n = 0; n < count; ++n) {
-    const std::uint8_t* r = d + off + static_cast<std::size_t>(n) * kRec;
-    auto& pt = out.points[static_cast<std::size_t>(n)];
+    const std::uint8_t* r = d + off + to_index(n) * kRec;
+    auto& pt = out.points[to_index(n)];
     for (int i = 0; i < I; ++i) pt.s(i) = rd_f64(r + 8 * i);
     for (int o = 0; o < O; ++o) pt.mu(o) = rd_f64(r + 8 * (I + o));
     read_sigma<O>(r + 8 * (I + O), pt.sigma);
@@ -209,13 +210,13 @@ Status check_tkmp_values(const std::uint8_t* d, std::size_t off, int count, cons
   namespace ti = tkmp_index;
   constexpr const char* kField = "tkmp.hyper.length_scale";
   const double l = rd_f64(d + f::kOffTkmpHyper);
-  const double span = rd_f64(d + off + static_cast<std::size_t>(count - 1) * kTkmpRec) - rd_f64(d + off);
-  Status s = length_absolute(l, pl::kMinTkmpLength, pl::kMaxLengthToExtent * pl::kMaxTimeSpan, kField,
-                             f::kOffTkmpHyper, rep);
+  const double span = rd_f64(d + off + to_index(count - 1) * kTkmpRec) - rd_f64(d + off);
+  Status s =
+      length_absolute(l, pl::kMinTkmpLength, pl::kMaxLengthToExtent * pl::kMaxTimeSpan, kField, f::kOffTkmpHyper, rep);
   if (s == Status::kOk && count >= 2) s = length_vs_extent(l, span, kField, f::kOffTkmpHyper, rep);
   if (s != Status::kOk) return s;
   for (int n = 1; n < count; ++n) {
-    const std::size_t r = off + static_cast<std::size_t>(n) * kTkmpRec;
+    const std::size_t r = off + to_index(n) * kTkmpRec;
     const double dt = rd_f64(d + r) - rd_f64(d + r - kTkmpRec);
     if (dt < pl::kMinSeparationToLength * l) {
       return rep.fail(Status::kInvalidArgument, ModelProblem::kInputsTooClose, "tkmp.s", r,
@@ -223,7 +224,7 @@ Status check_tkmp_values(const std::uint8_t* d, std::size_t off, int count, cons
     }
   }
   for (int n = 0; n < count; ++n) {
-    const std::size_t r = off + static_cast<std::size_t>(n) * kTkmpRec;
+    const std::size_t r = off + to_index(n) * kTkmpRec;
     const std::size_t mu = r + 8 * kTkmpInputDim;
     s = range(rd_f64(d + r), 0.0, pl::kMaxTimeSpan, "tkmp.s", r, n, rep);
     if (s == Status::kOk) s = ee_position(d, mu + 8 * ti::kPos, "tkmp.mu.ee_position", n, rep);
@@ -243,8 +244,7 @@ Status check_tkmp_values(const std::uint8_t* d, std::size_t off, int count, cons
       s = speed(db.head<2>().norm() / dt, pl::kMaxBaseSpeed, "tkmp.mu.base_path_speed", mu + 8 * ti::kBase, n, rep);
     }
     if (s == Status::kOk) {
-      s = speed(std::fabs(db(2)) / dt, pl::kMaxBaseYawRate, "tkmp.mu.base_yaw_rate", mu + 8 * (ti::kBase + 2), n,
-                rep);
+      s = speed(std::fabs(db(2)) / dt, pl::kMaxBaseYawRate, "tkmp.mu.base_yaw_rate", mu + 8 * (ti::kBase + 2), n, rep);
     }
     if (s != Status::kOk) return s;
   }
@@ -257,7 +257,7 @@ Status check_tkmp_values(const std::uint8_t* d, std::size_t off, int count, cons
 /// no duplicate inputs, and at least kMinLengthToSpacing x the median nearest-neighbour distance.
 Status check_mkmp_values(const std::uint8_t* d, std::size_t off, int count, const Reporter& rep) noexcept {
   for (int n = 0; n < count; ++n) {
-    const std::size_t r = off + static_cast<std::size_t>(n) * kMkmpRec;
+    const std::size_t r = off + to_index(n) * kMkmpRec;
     Status s = ee_position(d, r, "mkmp.s", n, rep);
     if (s == Status::kOk) s = base_pose(d, r + 8 * kMkmpInputDim, "mkmp.mu.base_position", "mkmp.mu.base_yaw", n, rep);
     if (s != Status::kOk) return s;
@@ -274,11 +274,11 @@ Status check_mkmp_values(const std::uint8_t* d, std::size_t off, int count, cons
   double extent = 0.0, closest = 1e300;
   int closest_later = 0;
   for (int i = 0; i < count; ++i) {
-    const Vec3 a = rd_vec3(d + off + static_cast<std::size_t>(i) * kMkmpRec);
+    const Vec3 a = rd_vec3(d + off + to_index(i) * kMkmpRec);
     nn[i] = 1e300;
     for (int j = 0; j < count; ++j) {
       if (j == i) continue;
-      const double dist = (a - rd_vec3(d + off + static_cast<std::size_t>(j) * kMkmpRec)).norm();
+      const double dist = (a - rd_vec3(d + off + to_index(j) * kMkmpRec)).norm();
       if (dist < nn[i]) nn[i] = dist;
       if (dist > extent) extent = dist;
       if (j < i && dist < closest) {
@@ -294,8 +294,7 @@ Status check_mkmp_values(const std::uint8_t* d, std::size_t off, int count, cons
   }
   if (closest < pl::kMinSeparationToLength * l) {
     return rep.fail(Status::kInvalidArgument, ModelProblem::kInputsTooClose, "mkmp.s",
-                    off + static_cast<std::size_t>(closest_later) * kMkmpRec, pl::kMinSeparationToLength * l, closest,
-                    closest_later);
+                    off + to_index(closest_later) * kMkmpRec, pl::kMinSeparationToLength * l, closest, closest_later);
   }
   // Median nearest-neighbour distance (insertion sort of <= kMkmpReferenceCapacity values).
   for (int i = 1; i < count; ++i) {
@@ -331,8 +330,8 @@ Status check_task_values(const std::uint8_t* d, const Reporter& rep) noexcept {
   if (s == Status::kOk) s = base_pose(d, f::kOffBaseAtPick, "task.base_at_pick", "task.base_at_pick", -1, rep);
   if (s == Status::kOk) s = base_pose(d, f::kOffBaseAtPlace, "task.base_at_place", "task.base_at_place", -1, rep);
   if (s == Status::kOk) {
-    s = range(rd_f64(d + f::kOffArmMountX), -pl::kMaxArmMountX, pl::kMaxArmMountX, "task.arm_mount_x",
-              f::kOffArmMountX, -1, rep);
+    s = range(rd_f64(d + f::kOffArmMountX), -pl::kMaxArmMountX, pl::kMaxArmMountX, "task.arm_mount_x", f::kOffArmMountX,
+              -1, rep);
   }
   if (s != Status::kOk) return s;
   const std::uint32_t k = rd_u32(d + f::kOffGmmComponents);
@@ -371,8 +370,7 @@ Status check_framing(const std::uint8_t* d, std::size_t size, const Reporter& re
                     static_cast<double>(f::kPreambleSize + f::kCrcSize), file_size);
   }
   if (size < file_size) {
-    return rep.fail(Status::kTruncated, ModelProblem::kTruncated, "file", size, file_size,
-                    static_cast<double>(size));
+    return rep.fail(Status::kTruncated, ModelProblem::kTruncated, "file", size, file_size, static_cast<double>(size));
   }
   const std::uint32_t stored_crc = rd_u32(d + file_size - f::kCrcSize);
   const std::uint32_t crc = crc32(d, file_size - f::kCrcSize);
@@ -411,7 +409,7 @@ Status check_layout(const std::uint8_t* d, Layout& lay, const Reporter& rep) noe
   lay.m_out = rd_u16(d + f::kOffMkmpOutputDim);
   lay.m_count = rd_u16(d + f::kOffMkmpCount);
   lay.t_off = f::kHeaderSize;
-  lay.m_off = lay.t_off + 8 * static_cast<std::size_t>(lay.t_count) * f::record_reals(lay.t_in, lay.t_out);
+  lay.m_off = lay.t_off + 8 * to_index(lay.t_count) * f::record_reals(lay.t_in, lay.t_out);
   const std::size_t layout = f::file_size(lay.t_in, lay.t_out, lay.t_count, lay.m_in, lay.m_out, lay.m_count);
   if (layout != file_size) {
     return rep.fail(Status::kCorrupt, ModelProblem::kBadFileSize, "header.file_size", f::kOffFileSize,
@@ -433,8 +431,7 @@ Status check_build_sizes(const Layout& lay, const Reporter& rep) noexcept {
                             {lay.m_out, kMkmpOutputDim, "mkmp.output_dim", f::kOffMkmpOutputDim}};
   for (const auto& dc : dims) {
     if (dc.found != dc.expected) {
-      return rep.fail(Status::kSizeMismatch, ModelProblem::kDimensionMismatch, dc.field, dc.off, dc.expected,
-                      dc.found);
+      return rep.fail(Status::kSizeMismatch, ModelProblem::kDimensionMismatch, dc.field, dc.off, dc.expected, dc.found);
     }
   }
   if (lay.t_count < 1 || lay.t_count > kTkmpReferenceCapacity) {
@@ -456,8 +453,8 @@ Status check_hyper_params(const std::uint8_t* d, const Reporter& rep) noexcept {
     return rep.fail(Status::kInvalidArgument, ModelProblem::kNonFinite, "hyper", bad, 0, rd_f64(d + bad));
   }
   static constexpr const char* kHyperFields[6] = {"tkmp.hyper.length_scale", "tkmp.hyper.lambda1",
-                                                   "tkmp.hyper.lambda2",      "mkmp.hyper.length_scale",
-                                                   "mkmp.hyper.lambda1",      "mkmp.hyper.lambda2"};
+                                                  "tkmp.hyper.lambda2",      "mkmp.hyper.length_scale",
+                                                  "mkmp.hyper.lambda1",      "mkmp.hyper.lambda2"};
   for (std::size_t i = 0; i < 6; ++i) {
     const std::size_t off = f::kOffTkmpHyper + 8 * i;
     const double v = rd_f64(d + off);
@@ -498,8 +495,7 @@ Status check_reference_records(const std::uint8_t* d, const Layout& lay, const R
 /// at least one demonstration.
 Status check_task_consistency(const std::uint8_t* d, const Layout& lay, const Reporter& rep) noexcept {
   const double t_first = rd_f64(d + lay.t_off);
-  const double t_last = rd_f64(d + lay.t_off + 8 * static_cast<std::size_t>(lay.t_count - 1) *
-                                                   f::record_reals(lay.t_in, lay.t_out));
+  const double t_last = rd_f64(d + lay.t_off + 8 * to_index(lay.t_count - 1) * f::record_reals(lay.t_in, lay.t_out));
   const double t_pick = rd_f64(d + f::kOffTask), t_place = rd_f64(d + f::kOffTask + 8);
   const double duration = rd_f64(d + f::kOffTask + 16);
   if (!(t_pick >= t_first && t_pick <= t_last)) {

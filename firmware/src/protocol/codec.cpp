@@ -4,6 +4,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "wbl/index.hpp"
 #include "wbl/protocol/crc.hpp"
 
 namespace wbl::protocol {
@@ -28,7 +29,8 @@ RawRange raw_range(const SignalSpec& s) noexcept {
     hi = t;
   }
   const std::int64_t bits_lo = s.is_signed ? -(std::int64_t{1} << (s.length - 1)) : 0;
-  const std::int64_t bits_hi = s.is_signed ? (std::int64_t{1} << (s.length - 1)) - 1 : (std::int64_t{1} << s.length) - 1;
+  const std::int64_t bits_hi =
+      s.is_signed ? (std::int64_t{1} << (s.length - 1)) - 1 : (std::int64_t{1} << s.length) - 1;
   return {lo < bits_lo ? bits_lo : lo, hi > bits_hi ? bits_hi : hi};
 }
 
@@ -64,7 +66,8 @@ void set_bits(std::uint8_t* data, unsigned start, unsigned length, std::uint64_t
 
 std::uint32_t compute_checksum(const MessageSpec& m, const CanFrame& f) noexcept {
   const SignalSpec* cs = checksum_signal(m);
-  const std::uint8_t id_bytes[2] = {static_cast<std::uint8_t>(m.id & 0xFFu), static_cast<std::uint8_t>((m.id >> 8) & 0xFFu)};
+  const std::uint8_t id_bytes[2] = {static_cast<std::uint8_t>(m.id & 0xFFu),
+                                    static_cast<std::uint8_t>((m.id >> 8) & 0xFFu)};
   const unsigned cs_lo = cs != nullptr ? cs->start_bit / 8u : m.length;
   const unsigned cs_hi = cs != nullptr ? (cs->start_bit + cs->length) / 8u : m.length;  // one past
   const std::uint8_t* d = f.data.data();
@@ -245,7 +248,7 @@ struct Layout<CtrlHeartbeatMsg> {
   template <class V, class M>
   static constexpr void fields(V& v, M& m) noexcept {
     v.field(sig::kCtrlHbCounter, "COUNTER", m.counter);
-    v.field(sig::kCtrlHbState, "STATE", m.state);    // NodeState
+    v.field(sig::kCtrlHbState, "STATE", m.state);     // NodeState
     v.field(sig::kCtrlHbFaults, "FAULTS", m.faults);  // link_fault bits (link_monitor.hpp)
   }
 };
@@ -262,7 +265,7 @@ struct Layout<GwHeartbeatMsg> {
   }
 };
 
-constexpr std::size_t at(int index) noexcept { return static_cast<std::size_t>(index); }
+constexpr std::size_t at(int index) noexcept { return to_index(index); }
 
 /// Encoder: message fields -> physical values (booleans 0/1, enums their code).
 struct FieldsToValues {

@@ -68,15 +68,10 @@ void GatewayNode::latch(std::uint8_t reason, hal::TimeUs now) noexcept {
 bool GatewayNode::accept_counter(Stream& s, std::uint8_t counter, hal::TimeUs now) noexcept {
   std::uint8_t lost = 0;
   switch (s.seq.check(counter, cfg_.max_counter_delta, lost)) {
-    case SeqResult::kRepeated:
-      ++stats_.repeated;
-      return false;
-    case SeqResult::kJump:
-      latch(latch_bit::kSequence, now);
-      return false;
+    case SeqResult::kRepeated: ++stats_.repeated; return false;
+    case SeqResult::kJump: latch(latch_bit::kSequence, now); return false;
     case SeqResult::kFirst:
-    case SeqResult::kOk:
-      break;
+    case SeqResult::kOk: break;
   }
   stats_.lost += lost;
   s.last_us = now;
@@ -140,8 +135,8 @@ Status GatewayNode::on_frame(const CanFrame& f, hal::TimeUs now) noexcept {
   switch (m.kind) {
     case MessageKind::kArmCmd: {
       const ArmCommandMsg* prev = arm_.have_cmd ? &arm_cmd_ : nullptr;
-      const hal::TimeUs dt = arm_.have_cmd ? elapsed(arm_, m.arm_cmd.counter, spec(MessageKind::kArmCmd).period_us, now)
-                                           : 0;
+      const hal::TimeUs dt =
+          arm_.have_cmd ? elapsed(arm_, m.arm_cmd.counter, spec(MessageKind::kArmCmd).period_us, now) : 0;
       const Status sc = screen(arm_, m.arm_cmd.counter, prev != nullptr && same_content(m.arm_cmd, *prev),
                                check_arm_command(cfg_.limits, m.arm_cmd, prev, dt), MessageKind::kArmCmd, now);
       if (sc != Status::kOk) return sc;
@@ -270,8 +265,8 @@ Status GatewayNode::make_base_odom(const hal::BaseState& s, CanFrame& out) noexc
 Status GatewayNode::make_heartbeat(CanFrame& out) noexcept {
   GwHeartbeatMsg m{};
   m.counter = tx_hb_;
-  m.state = mode_ == GatewayMode::kLatched ? NodeState::kFaulted : (mode_ == GatewayMode::kActive ? NodeState::kRunning
-                                                                                                  : NodeState::kInit);
+  m.state = mode_ == GatewayMode::kLatched ? NodeState::kFaulted
+                                           : (mode_ == GatewayMode::kActive ? NodeState::kRunning : NodeState::kInit);
   m.latch_reason = latch_reason_;
   m.rx_corrupt = static_cast<std::uint16_t>(stats_.corrupt > 0xFFFFu ? 0xFFFFu : stats_.corrupt);
   const Status st = encode(m, out);

@@ -95,12 +95,9 @@ bool LinkMonitor::accept(Stream& s, const StreamConfig& c, std::uint8_t counter,
     case SeqResult::kRepeated:
       ++stats_.repeated;
       return false;  // a repeated counter is stale data: it does not refresh the stream
-    case SeqResult::kJump:
-      raise(seq_fault, now);
-      return false;
+    case SeqResult::kJump: raise(seq_fault, now); return false;
     case SeqResult::kFirst:
-    case SeqResult::kOk:
-      break;
+    case SeqResult::kOk: break;
   }
   stats_.lost += lost;
   s.seen = true;
@@ -216,8 +213,8 @@ void LinkMonitor::on_error_frame(std::uint32_t /*err_class*/, bool bus_off, hal:
 }
 
 void LinkMonitor::check_stream(Stream& s, const StreamConfig& c, std::uint16_t timeout_fault, bool sent_any,
-                               std::uint8_t sent, bool& synced, hal::TimeUs& first_sent_us,
-                               std::uint16_t lag_fault, hal::TimeUs now) noexcept {
+                               std::uint8_t sent, bool& synced, hal::TimeUs& first_sent_us, std::uint16_t lag_fault,
+                               hal::TimeUs now) noexcept {
   const hal::TimeUs since = s.seen ? s.last_us : start_us_;
   const hal::TimeUs limit = s.seen ? c.timeout_us : cfg_.startup_grace_us;
   if (now > since && now - since > limit) raise(timeout_fault, now);

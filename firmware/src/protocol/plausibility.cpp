@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "wbl/index.hpp"
+
 namespace wbl::protocol {
 namespace {
 
@@ -20,9 +22,11 @@ PlausibilityFinding check_joints(const PhysicalLimits& l, const hal::ArmArray& q
                                  double step_allowance) noexcept {
   const double k = 1.0 + l.rate_margin;
   for (int j = 0; j < kArmDof; ++j) {
-    const auto u = static_cast<std::size_t>(j);
-    if (!(q[u] >= l.q_min[u] - l.q_margin)) return finding(Implausible::kJointPosition, j, q[u], l.q_min[u] - l.q_margin);
-    if (!(q[u] <= l.q_max[u] + l.q_margin)) return finding(Implausible::kJointPosition, j, q[u], l.q_max[u] + l.q_margin);
+    const auto u = to_index(j);
+    if (!(q[u] >= l.q_min[u] - l.q_margin))
+      return finding(Implausible::kJointPosition, j, q[u], l.q_min[u] - l.q_margin);
+    if (!(q[u] <= l.q_max[u] + l.q_margin))
+      return finding(Implausible::kJointPosition, j, q[u], l.q_max[u] + l.q_margin);
     if (!(std::fabs(dq[u]) <= l.dq_max[u] * k)) return finding(Implausible::kJointVelocity, j, dq[u], l.dq_max[u] * k);
     if (tau != nullptr && !(std::fabs((*tau)[u]) <= l.tau_max[u] * k)) {
       return finding(Implausible::kJointTorque, j, (*tau)[u], l.tau_max[u] * k);

@@ -9,8 +9,8 @@
 namespace wbl::skill {
 
 Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, const SkillConfig& config,
-                 const TaskKnowledge& task, const Vec3& encoded, const kmp::Mkmp& mkmp,
-                 world::BasePlacement& placement, PlannedGoal& out, GoalRefusal* refusal) noexcept {
+                 const TaskKnowledge& task, const Vec3& encoded, const kmp::Mkmp& mkmp, world::BasePlacement& placement,
+                 PlannedGoal& out, GoalRefusal* refusal) noexcept {
   auto refuse = [refusal](Status s, GoalRefusal r) noexcept {
     if (refusal != nullptr) *refusal = r;
     return s;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "wbl/index.hpp"
 #include "wbl/kinematics/whole_body.hpp"
 #include "wbl/model/plausibility.hpp"
 
@@ -65,7 +66,7 @@ Status check_against_model(const SkillConfig& config, const model::ModelImage& m
   }
   const auto& t = model.tkmp;
   if (config.tkmp_length_scale > 0.0 && t.count >= 2) {
-    const double span = t.points[static_cast<std::size_t>(t.count - 1)].s(0) - t.points[0].s(0);
+    const double span = t.points[to_index(t.count - 1)].s(0) - t.points[0].s(0);
     const double lo = std::max(pl::kMinTkmpLength, pl::kMinLengthToSpacing * span / (t.count - 1));
     const double hi = pl::kMaxLengthToExtent * span;
     const double l = config.tkmp_length_scale;
@@ -76,7 +77,7 @@ Status check_against_model(const SkillConfig& config, const model::ModelImage& m
     double extent = 0.0;
     for (int i = 0; i < m.count; ++i) {
       for (int j = 0; j < i; ++j) {
-        extent = std::max(extent, (m.points[static_cast<std::size_t>(i)].s - m.points[static_cast<std::size_t>(j)].s).norm());
+        extent = std::max(extent, (m.points[to_index(i)].s - m.points[to_index(j)].s).norm());
       }
     }
     const double lo = pl::kMinMkmpLength;
@@ -316,8 +317,8 @@ void Skill::apply_target(const hal::TargetObservation& obs, const SkillInput& in
   ev.tau_anchor = ctx.tau_anchor;
   PlannedGoal plan;
   GoalRefusal refusal = GoalRefusal::kNone;
-  const Status ps = plan_goal(obs, ctx, config_, task_, place ? encoded_place_ : encoded_object_, *mkmp_,
-                              placement_, plan, &refusal);
+  const Status ps =
+      plan_goal(obs, ctx, config_, task_, place ? encoded_place_ : encoded_object_, *mkmp_, placement_, plan, &refusal);
   ev.goal_id = plan.goal.id;
   ev.pick = plan.pick;
   ev.novelty = plan.novelty;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "wbl/index.hpp"
+
 namespace wbl::skill {
 namespace {
 
@@ -46,7 +48,7 @@ struct Validator {
     for (int i = 0; i < m.count && i < kObstacleCapacity; ++i) {
       world::ObstacleMap one{};
       one.count = 1;
-      one.boxes[0] = m.boxes[static_cast<std::size_t>(i)];
+      one.boxes[0] = m.boxes[to_index(i)];
       if (world::validate(one) != Status::kOk) {
         err->index = i;
         break;
@@ -70,7 +72,7 @@ control::Workspace skill_workspace(const world::ObstacleMap& obstacles) noexcept
   bool walls = false;
   const int n = obstacles.count < kObstacleCapacity ? obstacles.count : kObstacleCapacity;
   for (int i = 0; i < n; ++i) {
-    const world::Obstacle& b = obstacles.boxes[static_cast<std::size_t>(i)];
+    const world::Obstacle& b = obstacles.boxes[to_index(i)];
     if (b.kind != world::ObstacleKind::kWall) continue;
     if (!walls) {
       room.x_min = b.x_min;

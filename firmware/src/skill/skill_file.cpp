@@ -3,6 +3,7 @@
 #include <bit>
 #include <cmath>
 
+#include "wbl/index.hpp"
 #include "wbl/model/crc32.hpp"
 
 namespace wbl::skill {
@@ -102,10 +103,11 @@ struct Reader {
         v[k] = rd_f64(d + off + 8 * k);
         if (!std::isfinite(v[k])) return fail(Status::kInvalidArgument, SkillProblem::kNonFinite, "obstacle", v[k], i);
       }
-      if (v[5] != 0.0 && v[5] != 1.0) return fail(Status::kInvalidConfig, SkillProblem::kBadObstacle, "obstacle", v[5], i);
-      world::Obstacle& b = m.boxes[static_cast<std::size_t>(i)];
-      b = world::Obstacle{v[0], v[1], v[2], v[3], v[4],
-                          v[5] == 0.0 ? world::ObstacleKind::kTable : world::ObstacleKind::kWall};
+      if (v[5] != 0.0 && v[5] != 1.0)
+        return fail(Status::kInvalidConfig, SkillProblem::kBadObstacle, "obstacle", v[5], i);
+      world::Obstacle& b = m.boxes[to_index(i)];
+      b = world::Obstacle{v[0], v[1], v[2],
+                          v[3], v[4], v[5] == 0.0 ? world::ObstacleKind::kTable : world::ObstacleKind::kWall};
       off += 8 * kBoxReals;
     }
   }
@@ -131,9 +133,9 @@ struct Writer {
     off += 8;
     for (int i = 0; i < kObstacleCapacity; ++i) {
       // Unused slots are written as zeros so equal configurations give equal files.
-      const world::Obstacle b = i < m.count ? m.boxes[static_cast<std::size_t>(i)] : world::Obstacle{};
-      const double v[kBoxReals] = {b.x_min, b.x_max, b.y_min, b.y_max, b.top_z,
-                                   b.kind == world::ObstacleKind::kWall ? 1.0 : 0.0};
+      const world::Obstacle b = i < m.count ? m.boxes[to_index(i)] : world::Obstacle{};
+      const double v[kBoxReals] = {b.x_min, b.x_max, b.y_min,
+                                   b.y_max, b.top_z, b.kind == world::ObstacleKind::kWall ? 1.0 : 0.0};
       for (std::size_t k = 0; k < kBoxReals; ++k) wr_f64(d + off + 8 * k, v[k]);
       off += 8 * kBoxReals;
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "wbl/index.hpp"
 #include "wbl/kinematics/panda.hpp"
 #include "wbl/world/distance.hpp"
 
@@ -81,9 +82,9 @@ PlacementReason BasePlacement::target_reason(const Vec3& t, const ObstacleMap& m
   const double m = config_.target_clearance;
   obstacle = -1;
   for (int i = 0; i < map.count; ++i) {
-    const Obstacle& o = map.boxes[static_cast<std::size_t>(i)];
-    const bool over = t.coeff(0) > o.x_min - m && t.coeff(0) < o.x_max + m && t.coeff(1) > o.y_min - m &&
-                      t.coeff(1) < o.y_max + m;
+    const Obstacle& o = map.boxes[to_index(i)];
+    const bool over =
+        t.coeff(0) > o.x_min - m && t.coeff(0) < o.x_max + m && t.coeff(1) > o.y_min - m && t.coeff(1) < o.y_max + m;
     if (over && t.coeff(2) < o.top_z + m) {
       obstacle = i;
       return o.kind == ObstacleKind::kTable ? PlacementReason::kTargetBelowTableTop
@@ -113,7 +114,7 @@ Status BasePlacement::feasible(const BaseVec& pose, const Vec3& target, const Ob
   r.reach = reach_geometry(config_.mount, pose, target, config_.hand_rotation.col(2));
   r.clearance = 1e300;
   for (int i = 0; i < map.count; ++i) {
-    const double d = footprint_distance(config_.footprint, pose, map.boxes[static_cast<std::size_t>(i)]).distance;
+    const double d = footprint_distance(config_.footprint, pose, map.boxes[to_index(i)]).distance;
     if (d < r.clearance) {
       r.clearance = d;
       r.obstacle = i;
@@ -170,24 +171,24 @@ bool BasePlacement::solve_at_yaw(double yaw, const Vec3& link7, const Vec3& targ
   const double reach_bound = std::sqrt(bound2);
   pr.count = 0;
   for (int i = 0; i < map.count; ++i) {
-    const Obstacle& o = map.boxes[static_cast<std::size_t>(i)];
+    const Obstacle& o = map.boxes[to_index(i)];
     // Only obstacles whose grown region meets both the sector's disc and the disc of cheaper positions matter.
     const double grown = half_diagonal + config_.clearance;
     if (box_disc_lower_bound(o, grown, pr.sector.centre) >= rho_hi_) continue;
     if (box_disc_lower_bound(o, grown, p0_) >= reach_bound) continue;
-    planar::Polygon& poly = polygons_[static_cast<std::size_t>(pr.count)];
+    planar::Polygon& poly = polygons_[to_index(pr.count)];
     planar::make_configuration_obstacle(o, a, b, heading, poly);
     if (planar::distance_lower_bound(poly, pr.sector.centre) >= rho_hi_ + config_.clearance) continue;
     if (planar::distance_lower_bound(poly, p0_) >= reach_bound + config_.clearance) continue;
-    pr.polygons[static_cast<std::size_t>(pr.count)] = &poly;
-    pr.margins[static_cast<std::size_t>(pr.count)] = config_.clearance;
+    pr.polygons[to_index(pr.count)] = &poly;
+    pr.margins[to_index(pr.count)] = config_.clearance;
     ++pr.count;
   }
   if (self_constraint_) {
-    planar::Polygon& poly = polygons_[static_cast<std::size_t>(pr.count)];
+    planar::Polygon& poly = polygons_[to_index(pr.count)];
     planar::make_rectangle(horizontal(target), a, b, heading, poly);
-    pr.polygons[static_cast<std::size_t>(pr.count)] = &poly;
-    pr.margins[static_cast<std::size_t>(pr.count)] = config_.self_clearance;
+    pr.polygons[to_index(pr.count)] = &poly;
+    pr.margins[to_index(pr.count)] = config_.self_clearance;
     ++pr.count;
   }
   best2 = bound2;
@@ -258,8 +259,7 @@ Status BasePlacement::place(const BaseVec& preference, const Vec3& target, const
   r.reach = reach_geometry(config_.mount, r.pose, target, config_.hand_rotation.col(2));
   r.clearance = 1e300;
   for (int i = 0; i < map.count; ++i) {
-    r.clearance = std::min(
-        r.clearance, footprint_distance(config_.footprint, r.pose, map.boxes[static_cast<std::size_t>(i)]).distance);
+    r.clearance = std::min(r.clearance, footprint_distance(config_.footprint, r.pose, map.boxes[to_index(i)]).distance);
   }
   result = r;
   return Status::kOk;

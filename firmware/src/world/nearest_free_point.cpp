@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "wbl/index.hpp"
+
 namespace wbl::world::planar {
 namespace {
 
@@ -13,7 +15,7 @@ namespace {
 }
 
 void add_piece(FreePointWorkspace& ws, const Piece& piece) noexcept {
-  if (ws.count < FreePointWorkspace::kPieceCapacity) ws.pieces[static_cast<std::size_t>(ws.count++)] = piece;
+  if (ws.count < FreePointWorkspace::kPieceCapacity) ws.pieces[to_index(ws.count++)] = piece;
 }
 
 void add_sector_pieces(const Sector& s, FreePointWorkspace& ws) noexcept {
@@ -30,7 +32,7 @@ void add_sector_pieces(const Sector& s, FreePointWorkspace& ws) noexcept {
 // Boundary of { q : dist(q, p) >= margin }: the edges pushed out by the margin and, at each vertex, the arc (less
 // than half a turn: the polygon is convex) that joins the two pushed edges; with margin 0 the arcs are points.
 void add_polygon_pieces(const Polygon& p, double margin, int owner, FreePointWorkspace& ws) noexcept {
-  const auto n = static_cast<std::size_t>(p.count);
+  const auto n = to_index(p.count);
   for (std::size_t k = 0; k < n; ++k) {
     add_piece(ws, make_segment(p.v[k] + margin * p.n[k], p.v[(k + 1) % n] + margin * p.n[k], owner));
     if (margin > 0.0) add_piece(ws, make_arc(p.v[k], margin, p.n[(k + n - 1) % n], p.n[k], ArcRange::kUpToPi, owner));
@@ -48,12 +50,12 @@ void add_polygon_pieces(const Polygon& p, double margin, int owner, FreePointWor
 bool is_free(const FreePointProblem& pr, const Vec2& q, double slack, FreePointWorkspace& ws) noexcept {
   if (!contains(pr.sector, q, slack)) return false;
   if (ws.last_violated >= 0 && ws.last_violated < pr.count) {
-    const auto k = static_cast<std::size_t>(ws.last_violated);
+    const auto k = to_index(ws.last_violated);
     if (!polygon_clear(*pr.polygons[k], pr.margins[k], q, slack)) return false;
   }
   for (int i = 0; i < pr.count; ++i) {
     if (i == ws.last_violated) continue;
-    const auto k = static_cast<std::size_t>(i);
+    const auto k = to_index(i);
     if (!polygon_clear(*pr.polygons[k], pr.margins[k], q, slack)) {
       ws.last_violated = i;
       return false;
@@ -74,9 +76,9 @@ bool nearest_free_point(const FreePointProblem& pr, double slack, FreePointWorks
     }
   };
   consider(pr.p0);
-  if (found) return true;  // p0 is free: nothing is nearer
+  if (found) return true;               // p0 is free: nothing is nearer
   for (int i = 0; i < pr.count; ++i) {  // the whole sector inside one obstacle: nothing is free
-    if (inside(pr.sector, *pr.polygons[static_cast<std::size_t>(i)])) return false;
+    if (inside(pr.sector, *pr.polygons[to_index(i)])) return false;
   }
 
   ws.count = 0;
@@ -88,7 +90,7 @@ bool nearest_free_point(const FreePointProblem& pr, double slack, FreePointWorks
   Vec2 lo = ws.pieces[0].lo;
   Vec2 hi = ws.pieces[0].hi;
   for (int i = 0; i < sector_pieces; ++i) {
-    const Piece& piece = ws.pieces[static_cast<std::size_t>(i)];
+    const Piece& piece = ws.pieces[to_index(i)];
     sector2 = std::min(sector2, (closest_point(piece, pr.p0) - pr.p0).squaredNorm());
     lo = lo.cwiseMin(piece.lo);
     hi = hi.cwiseMax(piece.hi);
@@ -99,11 +101,11 @@ bool nearest_free_point(const FreePointProblem& pr, double slack, FreePointWorks
   sector_box.hi = hi;
   for (int i = 0; i < pr.count; ++i) {
     const int first = ws.count;
-    add_polygon_pieces(*pr.polygons[static_cast<std::size_t>(i)], pr.margins[static_cast<std::size_t>(i)], i + 1, ws);
+    add_polygon_pieces(*pr.polygons[to_index(i)], pr.margins[to_index(i)], i + 1, ws);
     int kept = first;
     for (int k = first; k < ws.count; ++k) {
-      if (boxes_overlap(ws.pieces[static_cast<std::size_t>(k)], sector_box)) {
-        ws.pieces[static_cast<std::size_t>(kept++)] = ws.pieces[static_cast<std::size_t>(k)];
+      if (boxes_overlap(ws.pieces[to_index(k)], sector_box)) {
+        ws.pieces[to_index(kept++)] = ws.pieces[to_index(k)];
       }
     }
     ws.count = kept;
@@ -111,7 +113,7 @@ bool nearest_free_point(const FreePointProblem& pr, double slack, FreePointWorks
   // One active constraint: feet of p0 on each piece (for arcs also the far radial point and the ends, which can be
   // the nearest point of the piece's feasible part).
   for (int i = 0; i < ws.count; ++i) {
-    Piece& piece = ws.pieces[static_cast<std::size_t>(i)];
+    Piece& piece = ws.pieces[to_index(i)];
     const Vec2 foot = closest_point(piece, pr.p0);
     piece.reach2 = (foot - pr.p0).squaredNorm();
     if (piece.reach2 >= best2) continue;
@@ -130,13 +132,13 @@ bool nearest_free_point(const FreePointProblem& pr, double slack, FreePointWorks
   // Two active constraints: crossings of pieces of different constraints, both within reach of the bound.
   std::array<Vec2, 2> pts;
   for (int i = 0; i < ws.count; ++i) {
-    const Piece& p = ws.pieces[static_cast<std::size_t>(i)];
+    const Piece& p = ws.pieces[to_index(i)];
     if (p.reach2 >= best2) continue;
     for (int j = i + 1; j < ws.count; ++j) {
-      const Piece& q = ws.pieces[static_cast<std::size_t>(j)];
+      const Piece& q = ws.pieces[to_index(j)];
       if (q.owner == p.owner || q.reach2 >= best2 || p.reach2 >= best2 || !boxes_overlap(p, q)) continue;
       const int m = intersect(p, q, pts);
-      for (int k = 0; k < m; ++k) consider(pts[static_cast<std::size_t>(k)]);
+      for (int k = 0; k < m; ++k) consider(pts[to_index(k)]);
     }
   }
   return found;

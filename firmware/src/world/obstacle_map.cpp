@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "wbl/index.hpp"
+
 namespace wbl::world {
 namespace {
 
@@ -12,7 +14,7 @@ namespace {
 Status validate(const ObstacleMap& map) noexcept {
   if (map.count < 0 || map.count > kObstacleCapacity) return Status::kInvalidConfig;
   for (int i = 0; i < map.count; ++i) {
-    const Obstacle& b = map.boxes[static_cast<std::size_t>(i)];
+    const Obstacle& b = map.boxes[to_index(i)];
     if (!coordinate(b.x_min) || !coordinate(b.x_max) || !coordinate(b.y_min) || !coordinate(b.y_max)) {
       return Status::kInvalidConfig;
     }
@@ -30,12 +32,12 @@ Status validate(const Footprint& f) noexcept {
 
 ObstacleMap paper_lab() noexcept {
   ObstacleMap m{};
-  m.boxes[static_cast<std::size_t>(m.count++)] = Obstacle{3.40, 4.20, -0.30, 1.60, 0.723, ObstacleKind::kTable};
+  m.boxes[to_index(m.count++)] = Obstacle{3.40, 4.20, -0.30, 1.60, 0.723, ObstacleKind::kTable};
   constexpr double kX0 = -1.5, kX1 = 5.5, kY0 = -2.5, kY1 = 3.5, kT = 0.2, kH = 2.5;
-  m.boxes[static_cast<std::size_t>(m.count++)] = Obstacle{kX0 - kT, kX1 + kT, kY0 - kT, kY0, kH, ObstacleKind::kWall};
-  m.boxes[static_cast<std::size_t>(m.count++)] = Obstacle{kX0 - kT, kX1 + kT, kY1, kY1 + kT, kH, ObstacleKind::kWall};
-  m.boxes[static_cast<std::size_t>(m.count++)] = Obstacle{kX0 - kT, kX0, kY0, kY1, kH, ObstacleKind::kWall};
-  m.boxes[static_cast<std::size_t>(m.count++)] = Obstacle{kX1, kX1 + kT, kY0, kY1, kH, ObstacleKind::kWall};
+  m.boxes[to_index(m.count++)] = Obstacle{kX0 - kT, kX1 + kT, kY0 - kT, kY0, kH, ObstacleKind::kWall};
+  m.boxes[to_index(m.count++)] = Obstacle{kX0 - kT, kX1 + kT, kY1, kY1 + kT, kH, ObstacleKind::kWall};
+  m.boxes[to_index(m.count++)] = Obstacle{kX0 - kT, kX0, kY0, kY1, kH, ObstacleKind::kWall};
+  m.boxes[to_index(m.count++)] = Obstacle{kX1, kX1 + kT, kY0, kY1, kH, ObstacleKind::kWall};
   return m;
 }
 

@@ -2,13 +2,15 @@
 
 #include <algorithm>
 
+#include "wbl/index.hpp"
+
 namespace wbl::world::planar {
 namespace {
 
 void finish_normals(Polygon& p) noexcept {
   for (int i = 0; i < p.count; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const Vec2 e = p.v[(k + 1) % static_cast<std::size_t>(p.count)] - p.v[k];
+    const auto k = to_index(i);
+    const Vec2 e = p.v[(k + 1) % to_index(p.count)] - p.v[k];
     p.n[k] = Vec2(e.coeff(1), -e.coeff(0)).normalized();  // CCW: outward = edge turned clockwise
     p.offset[k] = p.n[k].dot(p.v[k]);
   }
@@ -18,8 +20,8 @@ void finish_normals(Polygon& p) noexcept {
 int lowest(const std::array<Vec2, 4>& v) noexcept {
   int best = 0;
   for (int i = 1; i < 4; ++i) {
-    const Vec2& a = v[static_cast<std::size_t>(i)];
-    const Vec2& b = v[static_cast<std::size_t>(best)];
+    const Vec2& a = v[to_index(i)];
+    const Vec2& b = v[to_index(best)];
     if (a.coeff(1) < b.coeff(1) || (a.coeff(1) == b.coeff(1) && a.coeff(0) < b.coeff(0))) best = i;
   }
   return best;
@@ -50,7 +52,7 @@ int segment_circle(const Vec2& a, const Vec2& b, const Vec2& c, double r, std::a
   const double root = std::sqrt(disc);
   int n = 0;
   for (const double t : {(-qb - root) / qa, (-qb + root) / qa}) {
-    if (t >= 0.0 && t <= 1.0) out[static_cast<std::size_t>(n++)] = a + t * e;
+    if (t >= 0.0 && t <= 1.0) out[to_index(n++)] = a + t * e;
     if (root == 0.0) break;
   }
   return n;
@@ -84,11 +86,11 @@ void make_configuration_obstacle(const Obstacle& o, double a, double b, const Ve
   int j = 0;
   out.count = 0;
   while ((i < 4 || j < 4) && out.count < Polygon::kCapacity) {
-    const Vec2& pi = box[static_cast<std::size_t>((i0 + i) % 4)];
-    const Vec2& qj = rect[static_cast<std::size_t>((j0 + j) % 4)];
-    out.v[static_cast<std::size_t>(out.count++)] = pi + qj;
-    const Vec2 ei = box[static_cast<std::size_t>((i0 + i + 1) % 4)] - pi;
-    const Vec2 ej = rect[static_cast<std::size_t>((j0 + j + 1) % 4)] - qj;
+    const Vec2& pi = box[to_index((i0 + i) % 4)];
+    const Vec2& qj = rect[to_index((j0 + j) % 4)];
+    out.v[to_index(out.count++)] = pi + qj;
+    const Vec2 ei = box[to_index((i0 + i + 1) % 4)] - pi;
+    const Vec2 ej = rect[to_index((j0 + j + 1) % 4)] - qj;
     const double c = cross(ei, ej);
     const bool parallel = std::fabs(c) <= 1e-12 * ei.norm() * ej.norm();
     const bool next_i = i < 4 && (c > 0.0 || parallel || j >= 4);
@@ -102,7 +104,7 @@ void make_configuration_obstacle(const Obstacle& o, double a, double b, const Ve
 double distance_lower_bound(const Polygon& p, const Vec2& q) noexcept {
   double m = -1e300;
   for (int i = 0; i < p.count; ++i) {
-    const auto k = static_cast<std::size_t>(i);
+    const auto k = to_index(i);
     m = std::max(m, p.n[k].dot(q) - p.offset[k]);
   }
   return m;
@@ -113,9 +115,9 @@ double signed_distance(const Polygon& p, const Vec2& q) noexcept {
   if (lb <= 0.0) return lb;  // inside: the nearest edge line is the nearest boundary point
   double d2 = 1e300;
   for (int i = 0; i < p.count; ++i) {
-    const auto k = static_cast<std::size_t>(i);
+    const auto k = to_index(i);
     if (p.n[k].dot(q) - p.offset[k] <= 0.0) continue;  // the closest point is on an edge q sees from outside
-    d2 = std::min(d2, segment_distance2(p.v[k], p.v[(k + 1) % static_cast<std::size_t>(p.count)], q));
+    d2 = std::min(d2, segment_distance2(p.v[k], p.v[(k + 1) % to_index(p.count)], q));
   }
   return std::sqrt(d2);
 }
@@ -197,8 +199,8 @@ int intersect(const Piece& p, const Piece& q, std::array<Vec2, 2>& out) noexcept
     const int m = segment_circle(seg.a, seg.b, arc.a, arc.radius, pts);
     int n = 0;
     for (int k = 0; k < m; ++k) {
-      const Vec2& x = pts[static_cast<std::size_t>(k)];
-      if (arc_contains(arc, x - arc.a, kSlack)) out[static_cast<std::size_t>(n++)] = x;
+      const Vec2& x = pts[to_index(k)];
+      if (arc_contains(arc, x - arc.a, kSlack)) out[to_index(n++)] = x;
     }
     return n;
   }
@@ -213,7 +215,7 @@ int intersect(const Piece& p, const Piece& q, std::array<Vec2, 2>& out) noexcept
   int n = 0;
   for (const double sgn : {1.0, -1.0}) {
     const Vec2 x = base + sgn * h * perp;
-    if (arc_contains(p, x - p.a, kSlack) && arc_contains(q, x - q.a, kSlack)) out[static_cast<std::size_t>(n++)] = x;
+    if (arc_contains(p, x - p.a, kSlack) && arc_contains(q, x - q.a, kSlack)) out[to_index(n++)] = x;
     if (h == 0.0) break;
   }
   return n;
@@ -240,7 +242,7 @@ bool inside(const Sector& s, const Polygon& p) noexcept {
   range.to = s.to;
   range.range = s.half >= kPi ? ArcRange::kFull : (s.half <= 0.5 * kPi ? ArcRange::kUpToPi : ArcRange::kOverPi);
   for (int i = 0; i < p.count; ++i) {
-    const auto k = static_cast<std::size_t>(i);
+    const auto k = to_index(i);
     const double base = p.n[k].dot(s.centre) - p.offset[k];
     const double support = arc_support(range, p.n[k]);
     if (base + s.r_hi * support > 0.0) return false;  // the outer arc leaves the edge's half-plane

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "wbl/index.hpp"
+
 namespace wbl::world {
 namespace {
 
@@ -21,7 +23,7 @@ bool crosses_a_wall(const Vec2& a, const Vec2& b, const ObstacleMap& map) noexce
   const Vec2 d = b - a;
   const int n = std::min(std::max(map.count, 0), kObstacleCapacity);
   for (int i = 0; i < n; ++i) {
-    const Obstacle& o = map.boxes[static_cast<std::size_t>(i)];
+    const Obstacle& o = map.boxes[to_index(i)];
     if (o.kind != ObstacleKind::kWall) continue;
     double t0 = 0.0, t1 = 1.0;
     if (clip(a.x(), d.x(), o.x_min, o.x_max, t0, t1) && clip(a.y(), d.y(), o.y_min, o.y_max, t0, t1)) return true;

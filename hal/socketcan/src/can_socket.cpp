@@ -67,8 +67,8 @@ Status CanSocket::open(const CanSocketConfig& cfg) noexcept {
   if (fd_ < 0) return fail();
 
   struct ifreq ifr {};
-  std::memcpy(ifr.ifr_name, cfg.iface.data(), sizeof(ifr.ifr_name) < cfg.iface.size() ? sizeof(ifr.ifr_name)
-                                                                                         : cfg.iface.size());
+  std::memcpy(ifr.ifr_name, cfg.iface.data(),
+              sizeof(ifr.ifr_name) < cfg.iface.size() ? sizeof(ifr.ifr_name) : cfg.iface.size());
   ifr.ifr_name[IFNAMSIZ - 1] = '\0';
   if (::ioctl(fd_, SIOCGIFINDEX, &ifr) < 0) return fail();
   const int ifindex = ifr.ifr_ifindex;
@@ -161,7 +161,9 @@ Status CanSocket::send(const protocol::CanFrame& f) noexcept {
       // SocketCAN has no blocking back-pressure (ENOBUFS even on blocking sockets); a short bounded pause lets the
       // device queue drain. Worst case per frame: retries * wait.
       ++stats_.tx_retries;
-      struct timespec ts {0, static_cast<long>(retry_wait_us_) * 1000L};
+      struct timespec ts {
+        0, static_cast<long>(retry_wait_us_) * 1000L
+      };
       ::nanosleep(&ts, nullptr);
       continue;
     }
@@ -247,8 +249,12 @@ Status CanSocket::receive(RxFrame* out, std::size_t cap, std::size_t& n) noexcep
 
 Status CanSocket::wait_readable(std::uint32_t timeout_us) noexcept {
   if (fd_ < 0) return Status::kNotInitialized;
-  struct pollfd p {fd_, POLLIN, 0};
-  struct timespec ts {static_cast<time_t>(timeout_us / 1'000'000u), static_cast<long>(timeout_us % 1'000'000u) * 1000L};
+  struct pollfd p {
+    fd_, POLLIN, 0
+  };
+  struct timespec ts {
+    static_cast<time_t>(timeout_us / 1'000'000u), static_cast<long>(timeout_us % 1'000'000u) * 1000L
+  };
   const int r = ::ppoll(&p, 1, &ts, nullptr);
   if (r > 0) return Status::kOk;
   if (r == 0 || errno == EINTR) return Status::kTimeout;

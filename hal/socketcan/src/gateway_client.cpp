@@ -11,8 +11,8 @@ namespace p = protocol;
 namespace lf = protocol::link_fault;
 
 Status GatewayClientConfig::validate() const noexcept {
-  if (monitor.validate() != Status::kOk || base_cmd_period_us == 0 || heartbeat_period_us == 0 ||
-      stop_repeat_us == 0 || max_rx_batches == 0 || (lockstep && lockstep_wait_us == 0)) {
+  if (monitor.validate() != Status::kOk || base_cmd_period_us == 0 || heartbeat_period_us == 0 || stop_repeat_us == 0 ||
+      max_rx_batches == 0 || (lockstep && lockstep_wait_us == 0)) {
     return Status::kInvalidConfig;
   }
   return Status::kOk;
@@ -88,9 +88,7 @@ void GatewayClient::handle(const RxFrame& r, TimeUs now) noexcept {
         base_rx_ns_ = r.rx_time_ns;
       }
       break;
-    case p::MessageKind::kGwHeartbeat:
-      monitor_.on_gw_heartbeat(m.gw_hb, now);
-      break;
+    case p::MessageKind::kGwHeartbeat: monitor_.on_gw_heartbeat(m.gw_hb, now); break;
     default:
       monitor_.on_unknown_frame();  // a controller->gateway frame from another node: not ours to consume
       break;
@@ -118,8 +116,8 @@ void GatewayClient::safety(TimeUs now) noexcept {
   monitor_.step(now);
   if (monitor_.stop_required() && (!stop_sent_ || now - last_stop_tx_ >= cfg_.stop_repeat_us)) {
     p::CanFrame f{};
-    const p::StopReason why = (monitor_.faults() & lf::kOperator) != 0 ? p::StopReason::kOperator
-                                                                        : p::StopReason::kLinkFault;
+    const p::StopReason why =
+        (monitor_.faults() & lf::kOperator) != 0 ? p::StopReason::kOperator : p::StopReason::kLinkFault;
     if (p::encode(p::StopMsg{stop_counter_++, why}, f) == Status::kOk && bus_.send(f) == Status::kOk) {
       ++stats_.stops_sent;
     } else {
@@ -275,7 +273,8 @@ Status GatewayClient::write(const BaseCommand& cmd) noexcept {
     monitor_.raise(lf::kBadCommand, now);
   }
   // Coalesce to the BASE_CMD rate; a new stop goes out at once.
-  const bool due = !base_sent_any_ || now - last_base_tx_ + cfg_.monitor.control_period_us / 2 >= cfg_.base_cmd_period_us;
+  const bool due =
+      !base_sent_any_ || now - last_base_tx_ + cfg_.monitor.control_period_us / 2 >= cfg_.base_cmd_period_us;
   if (!due && !(stop && !last_base_stop_)) return Status::kOk;
   p::BaseCommandMsg m{};
   m.counter = base_counter_;

@@ -17,7 +17,7 @@
 namespace wbl::control {
 
 struct BaseObstacleBoxResult {
-  int rows_applied = 0;  ///< base rows that tightened the box
+  int rows_applied = 0;           ///< base rows that tightened the box
   bool short_of_braking = false;  ///< some row could not be met within the box (collapsed to least approach)
 };
 

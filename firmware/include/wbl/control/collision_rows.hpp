@@ -41,12 +41,12 @@ struct VelocityDamper {
 
 /// Which robot part a row keeps clear.
 enum class CollisionBody : std::uint8_t {
-  kBase = 0,   ///< base footprint
-  kElbow,      ///< link4's origin
-  kWrist,      ///< link5's origin (wrist centre)
-  kLink7,      ///< link7's origin
-  kFlange,     ///< flange (link8)
-  kHandTcp,    ///< Franka Hand TCP
+  kBase = 0,  ///< base footprint
+  kElbow,     ///< link4's origin
+  kWrist,     ///< link5's origin (wrist centre)
+  kLink7,     ///< link7's origin
+  kFlange,    ///< flange (link8)
+  kHandTcp,   ///< Franka Hand TCP
 };
 inline constexpr int kCollisionPointCount = 5;  ///< arm points, CollisionBody::kElbow .. kHandTcp
 
@@ -56,11 +56,8 @@ struct CollisionRowsConfig {
   VelocityDamper base{0.45, 0.05, 1.0};  ///< time constant (d_i - d_s) / xi = 0.4 s: 1 m/s brakes at 2.5 m/s^2
   /// Elbow, wrist centre, link7, flange, TCP. d_s includes the link's radius about the point (about 7 cm for the
   /// arm links; the flange sits in the hand's body); the TCP is the fingertip centre.
-  std::array<VelocityDamper, kCollisionPointCount> points{{{0.25, 0.10, 0.5},
-                                                           {0.25, 0.10, 0.5},
-                                                           {0.20, 0.08, 0.5},
-                                                           {0.15, 0.05, 0.5},
-                                                           {0.12, 0.02, 0.5}}};
+  std::array<VelocityDamper, kCollisionPointCount> points{
+      {{0.25, 0.10, 0.5}, {0.25, 0.10, 0.5}, {0.20, 0.08, 0.5}, {0.15, 0.05, 0.5}, {0.12, 0.02, 0.5}}};
   int base_rows_per_obstacle = 2;  ///< nearest distinct vertex pairs per obstacle, in [1, 8]
   bool points_vs_walls = true;     ///< arm points also against walls (always against tables)
   bool arm_points = true;          ///< false: base rows only (the controller's box limits use no others)
@@ -77,7 +74,7 @@ struct CollisionRowInfo {
   /// Base rows: the vertex pair (world::footprint_vertex_distances index 0-7), or 8 for the separating-axis row of
   /// an overlap. Arm rows: 0.
   std::int8_t feature = 0;
-  double distance = 0.0;      ///< [m] d
+  double distance = 0.0;  ///< [m] d
 };
 
 /// Rows C dq <= d, the first `count` valid, most urgent first.

@@ -57,9 +57,9 @@ namespace wbl::control {
 
 /// Joint limits of the whole body, q = [x, y, yaw, q1..q7]. Base position is unconstrained (paper §2.3).
 struct JointLimits {
-  ArmVec q_min;    ///< [rad] arm position limits
-  ArmVec q_max;    ///< [rad]
-  JointVec dq_min;   ///< [m/s, m/s, rad/s | rad/s] base world-frame rates, arm joint rates
+  ArmVec q_min;     ///< [rad] arm position limits
+  ArmVec q_max;     ///< [rad]
+  JointVec dq_min;  ///< [m/s, m/s, rad/s | rad/s] base world-frame rates, arm joint rates
   JointVec dq_max;
   JointVec ddq_min;  ///< [m/s^2, m/s^2, rad/s^2 | rad/s^2]
   JointVec ddq_max;
@@ -98,7 +98,7 @@ struct ControllerConfig {
   double clik_velocity_feedforward = 1.0;
   Mat3 ee_rotation = default_ee_rotation();  ///< fixed EE orientation target in W (orthonormal, det +1)
 
-  bool base_tracking = true;  ///< false: H_b rows are zero (the paper's "without" ablation)
+  bool base_tracking = true;           ///< false: H_b rows are zero (the paper's "without" ablation)
   ArmVec q_posture = ready_posture();  ///< q_a,init [rad], inside the position limits
   /// Level-2 row weights (> 0): H_b and H_a scaled. The paper's selection matrices are 1 and 1; a larger base weight
   /// keeps the base closer to the learned pose at the price of arm posture (level 1 is unaffected).
@@ -181,7 +181,7 @@ struct ControllerFaults {
   /// an obstacle damper asked the base to slow down faster than its acceleration limit allows: the base brakes at
   /// the limit instead and may come closer than the security distance (running)
   bool obstacle_braking_short = false;
-  bool eigen_assert = false;          ///< an Eigen assertion fired during the step (running; investigate)
+  bool eigen_assert = false;  ///< an Eigen assertion fired during the step (running; investigate)
   /// the reference sample's EE position or base position lies outside ControllerConfig::workspace -> safe stop;
   /// tracking resumes (q* resynchronised, dq* = 0) at the first sample back inside
   bool reference_outside_workspace = false;
@@ -199,10 +199,10 @@ struct ControllerFaults {
 
 /// Everything one tick produces. Always holds a command that is safe to send (even when step() returns an error).
 struct ControllerOutput {
-  JointVec dq = JointVec::Zero();  ///< dq* [m/s, m/s, rad/s | rad/s]: base world-frame rates, arm joint rates
-  JointVec q = JointVec::Zero();   ///< q* after this tick's integration [m, m, rad | rad]
-  hal::ArmCommand arm{};           ///< q_a*, dq_a*, tau (eq. 8); hold = 1 in safe stop
-  hal::BaseCommand base{};         ///< body twist from dq_b*; stop = 1 in safe stop
+  JointVec dq = JointVec::Zero();           ///< dq* [m/s, m/s, rad/s | rad/s]: base world-frame rates, arm joint rates
+  JointVec q = JointVec::Zero();            ///< q* after this tick's integration [m, m, rad | rad]
+  hal::ArmCommand arm{};                    ///< q_a*, dq_a*, tau (eq. 8); hold = 1 in safe stop
+  hal::BaseCommand base{};                  ///< body twist from dq_b*; stop = 1 in safe stop
   Status status = Status::kNotInitialized;  ///< the value step() returned
   Mode mode = Mode::kSafeStop;
   ControllerFaults faults{};
@@ -275,7 +275,7 @@ class Controller {
   double filter_alpha_ = 1.0;
   bool configured_ = false;
   bool initialized_ = false;
-  bool resync_pending_ = false;        // after a safe stop: restart from the measured state with dq* = 0
+  bool resync_pending_ = false;  // after a safe stop: restart from the measured state with dq* = 0
   JointVec q_star_ = JointVec::Zero();
   JointVec dq_star_ = JointVec::Zero();
   TaskVec ee_velocity_filtered_ = TaskVec::Zero();

@@ -10,13 +10,13 @@ namespace wbl::control {
 /// Which check of Controller::configure() failed (ControllerConfigError::problem).
 enum class ControllerConfigProblem : std::uint8_t {
   kNone = 0,
-  kNonFinite,     ///< NaN or Inf
-  kOutOfRange,    ///< finite but outside the field's range (ControllerConfig's comments), e.g. a gain <= 0
-  kEmptyRange,    ///< a limit pair that leaves nothing: q_min > q_max, dq_min >= dq_max
-  kNotARotation,  ///< ee_rotation is not orthonormal with determinant +1
-  kOutsideLimits, ///< q_posture outside [limits.q_min, limits.q_max]
-  kUnknownValue,  ///< an enumeration (ee_tip, level2_target) holds none of its values
-  kRejected,      ///< the component's own check refused it (mount, gravity, workspace, obstacles, collision, hqp)
+  kNonFinite,      ///< NaN or Inf
+  kOutOfRange,     ///< finite but outside the field's range (ControllerConfig's comments), e.g. a gain <= 0
+  kEmptyRange,     ///< a limit pair that leaves nothing: q_min > q_max, dq_min >= dq_max
+  kNotARotation,   ///< ee_rotation is not orthonormal with determinant +1
+  kOutsideLimits,  ///< q_posture outside [limits.q_min, limits.q_max]
+  kUnknownValue,   ///< an enumeration (ee_tip, level2_target) holds none of its values
+  kRejected,       ///< the component's own check refused it (mount, gravity, workspace, obstacles, collision, hqp)
 };
 
 /// Human-readable name for messages; constexpr and allocation-free.

@@ -10,9 +10,9 @@ namespace wbl::control {
 
 /// One joint's limits for the next step.
 struct JointBoxInput {
-  double dq_prev;   ///< dq* of the previous tick
-  double dq_min, dq_max;    ///< velocity limits
-  double ddq_min, ddq_max;  ///< acceleration limits (ddq_min < 0 < ddq_max)
+  double dq_prev;             ///< dq* of the previous tick
+  double dq_min, dq_max;      ///< velocity limits
+  double ddq_min, ddq_max;    ///< acceleration limits (ddq_min < 0 < ddq_max)
   bool has_position = false;  ///< arm joints: position limits apply
   double q_star = 0.0;        ///< integrated position q*
   double q_min = 0.0, q_max = 0.0;

@@ -22,24 +22,24 @@ namespace wbl::dynamics {
 
 /// Mass and centre of mass of one body.
 struct BodyMass {
-  double mass = 0.0;      ///< [kg]
+  double mass = 0.0;        ///< [kg]
   Vec3 com = Vec3::Zero();  ///< [m] in the body's frame (MDH link frame i; the flange frame for the load)
 };
 
 /// Gaz et al. 2019 masses [kg] and centres of mass [m] (MDH link frames 1..7).
-inline constexpr std::array<double, kArmDof> kGazMass{4.970684, 0.646926, 3.228604, 3.587895,
+inline constexpr std::array<double, kArmDof> kGazMass{4.970684, 0.646926, 3.228604,   3.587895,
                                                       1.225946, 1.666555, 7.35522e-01};
 inline constexpr std::array<std::array<double, 3>, kArmDof> kGazCom{{{3.875e-03, 2.081e-03, 0.0},
-                                                                    {-3.141e-03, -2.872e-02, 3.495e-03},
-                                                                    {2.7518e-02, 3.9252e-02, -6.6502e-02},
-                                                                    {-5.317e-02, 1.04419e-01, 2.7454e-02},
-                                                                    {-1.1953e-02, 4.1065e-02, -3.8437e-02},
-                                                                    {6.0149e-02, -1.4117e-02, -1.0517e-02},
-                                                                    {1.0517e-02, -4.252e-03, 6.1597e-02}}};
+                                                                     {-3.141e-03, -2.872e-02, 3.495e-03},
+                                                                     {2.7518e-02, 3.9252e-02, -6.6502e-02},
+                                                                     {-5.317e-02, 1.04419e-01, 2.7454e-02},
+                                                                     {-1.1953e-02, 4.1065e-02, -3.8437e-02},
+                                                                     {6.0149e-02, -1.4117e-02, -1.0517e-02},
+                                                                     {1.0517e-02, -4.252e-03, 6.1597e-02}}};
 
 /// Franka Hand load (flange frame).
-inline constexpr double kHandMass = 0.73;                                   ///< [kg]
-inline constexpr std::array<double, 3> kHandCom{-0.01, 0.0, 0.03};          ///< [m] flange frame
+inline constexpr double kHandMass = 0.73;                           ///< [kg]
+inline constexpr std::array<double, 3> kHandCom{-0.01, 0.0, 0.03};  ///< [m] flange frame
 
 /// The gravity model: link masses, the load on the flange and the gravity magnitude.
 /// Gravity acts along -z of W; the base is planar so the arm's link0 z axis is W's z axis and g_a depends on q_a only.

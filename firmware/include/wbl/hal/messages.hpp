@@ -22,28 +22,28 @@ using ArmArray = std::array<double, kArmDof>;
 
 /// Velocity command to the holonomic base. The base controller applies its own shaping (speed/acceleration limits).
 struct BaseCommand {
-  TimeUs timestamp;     ///< [us] when the command was computed
-  double vx;            ///< [m/s] forward velocity, frame B
-  double vy;            ///< [m/s] lateral velocity, frame B
-  double wz;            ///< [rad/s] yaw rate
-  std::uint8_t stop;    ///< 1 = stop now (zero velocity, no ramp), overrides vx/vy/wz
+  TimeUs timestamp;   ///< [us] when the command was computed
+  double vx;          ///< [m/s] forward velocity, frame B
+  double vy;          ///< [m/s] lateral velocity, frame B
+  double wz;          ///< [rad/s] yaw rate
+  std::uint8_t stop;  ///< 1 = stop now (zero velocity, no ramp), overrides vx/vy/wz
 };
 
 /// Base odometry.
 struct BaseState {
-  TimeUs timestamp;         ///< [us] time of the measurement (timestamp_sample in PX4 terms)
-  double x, y, yaw;         ///< [m, m, rad] pose of B in W (yaw unwrapped, continuous)
-  double vx, vy, wz;        ///< [m/s, m/s, rad/s] measured twist, frame B
-  std::uint8_t valid;       ///< 0 = no odometry (not started, fault); content must not be used
+  TimeUs timestamp;    ///< [us] time of the measurement (timestamp_sample in PX4 terms)
+  double x, y, yaw;    ///< [m, m, rad] pose of B in W (yaw unwrapped, continuous)
+  double vx, vy, wz;   ///< [m/s, m/s, rad/s] measured twist, frame B
+  std::uint8_t valid;  ///< 0 = no odometry (not started, fault); content must not be used
 };
 
 /// Arm joint command for the joint impedance law (paper eq. 8), evaluated by the arm side at 1 kHz.
 struct ArmCommand {
-  TimeUs timestamp;  ///< [us]
-  ArmArray q;        ///< [rad] desired joint positions q_a*
-  ArmArray dq;       ///< [rad/s] desired joint velocities dq_a*
-  ArmArray tau;      ///< [Nm] commanded joint torques (impedance + gravity), link-side
-  std::uint8_t hold; ///< 1 = hold the current position (safe state), ignore q/dq/tau
+  TimeUs timestamp;      ///< [us]
+  ArmArray q;            ///< [rad] desired joint positions q_a*
+  ArmArray dq;           ///< [rad/s] desired joint velocities dq_a*
+  ArmArray tau;          ///< [Nm] commanded joint torques (impedance + gravity), link-side
+  std::uint8_t hold;     ///< 1 = hold the current position (safe state), ignore q/dq/tau
   std::uint8_t gripper;  ///< 1 = close the gripper (grasp), 0 = open it; applied on change (the Franka Hand)
 };
 
@@ -71,13 +71,13 @@ enum class TargetIntent : std::uint8_t {
 
 /// A task target as perception (and the operator) report it: the object, or the place point.
 struct TargetObservation {
-  TimeUs timestamp;       ///< [us] time of the observation
-  std::uint32_t sequence; ///< increments each time this role's target changes (a new goal for Algorithm 1)
-  double x, y, z;         ///< [m] position of the object's reference point (grasp height), frame W
-  std::uint8_t valid;     ///< 0 = not tracked
-  std::uint8_t role;      ///< TargetRole
-  std::uint8_t intent;    ///< TargetIntent (kObject only)
-  TimeUs via_time;        ///< [us] requested arrival on the same clock as timestamp; 0 = the skill chooses
+  TimeUs timestamp;        ///< [us] time of the observation
+  std::uint32_t sequence;  ///< increments each time this role's target changes (a new goal for Algorithm 1)
+  double x, y, z;          ///< [m] position of the object's reference point (grasp height), frame W
+  std::uint8_t valid;      ///< 0 = not tracked
+  std::uint8_t role;       ///< TargetRole
+  std::uint8_t intent;     ///< TargetIntent (kObject only)
+  TimeUs via_time;         ///< [us] requested arrival on the same clock as timestamp; 0 = the skill chooses
 };
 
 static_assert(std::is_trivially_copyable_v<BaseCommand> && std::is_standard_layout_v<BaseCommand>);

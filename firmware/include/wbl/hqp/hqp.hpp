@@ -17,10 +17,11 @@
 ///
 /// Project instance: WholeBodyHqp (x = joint velocities dq [rad/s | m/s], 10 variables; level 0 = 6-row CLIK,
 /// level 1 = 10-row base tracking + arm posture).
-#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <tuple>
+
+#include <Eigen/Core>
 
 #include "wbl/config.hpp"
 #include "wbl/status.hpp"
@@ -45,21 +46,21 @@ enum class Outcome : std::uint8_t {
 
 /// Named flags of one solve (several can be set at once).
 struct Flags {
-  bool iteration_limit = false;  ///< see Outcome::kIterationLimit
-  bool box_repaired = false;     ///< some lo_i > hi_i: variable fixed at the midpoint (nearest feasible, minimax)
-  bool invalid_input = false;    ///< NaN/Inf in A, b, lo, hi or x_tie
-  bool warm_started = false;     ///< the previous solve's working set and iterate were used as the start
+  bool iteration_limit = false;    ///< see Outcome::kIterationLimit
+  bool box_repaired = false;       ///< some lo_i > hi_i: variable fixed at the midpoint (nearest feasible, minimax)
+  bool invalid_input = false;      ///< NaN/Inf in A, b, lo, hi or x_tie
+  bool warm_started = false;       ///< the previous solve's working set and iterate were used as the start
   bool level_unreachable = false;  ///< some level kept a non-zero residual at its optimum (saturated task)
 };
 
 /// Solver settings (validated by Solver::configure; the defaults are valid and are what the project uses).
 struct Settings {
-  int max_iterations = 60;         ///< total active-set iterations over all levels, [1, 1000]
-  bool tie_break = true;           ///< add the final min ||x - x_tie||^2 level
-  bool warm_start = true;          ///< start from the previous solve's working set and iterate
-  double rank_tolerance = 1e-10;   ///< relative pivot threshold of the rank-revealing QR, (0, 1e-3]
-  double dual_tolerance = 1e-11;   ///< relative multiplier threshold for releasing a bound, (0, 1e-3]
-  double lock_tolerance = 1e-9;    ///< relative multiplier threshold for fixing a bound for lower levels, (0, 1e-3]
+  int max_iterations = 60;        ///< total active-set iterations over all levels, [1, 1000]
+  bool tie_break = true;          ///< add the final min ||x - x_tie||^2 level
+  bool warm_start = true;         ///< start from the previous solve's working set and iterate
+  double rank_tolerance = 1e-10;  ///< relative pivot threshold of the rank-revealing QR, (0, 1e-3]
+  double dual_tolerance = 1e-11;  ///< relative multiplier threshold for releasing a bound, (0, 1e-3]
+  double lock_tolerance = 1e-9;   ///< relative multiplier threshold for fixing a bound for lower levels, (0, 1e-3]
 };
 
 /// One least-squares level: ||A x - b||^2 with compile-time Rows.
@@ -84,9 +85,13 @@ struct Problem {
   Vector x_tie = Vector::Zero();         ///< tie-break target (0: minimum-norm answer)
 
   template <int K>
-  [[nodiscard]] auto& level() noexcept { return std::get<K>(levels); }
+  [[nodiscard]] auto& level() noexcept {
+    return std::get<K>(levels);
+  }
   template <int K>
-  [[nodiscard]] const auto& level() const noexcept { return std::get<K>(levels); }
+  [[nodiscard]] const auto& level() const noexcept {
+    return std::get<K>(levels);
+  }
 };
 
 /// Output of one solve (caller-owned).
@@ -95,12 +100,12 @@ struct Result {
   Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();  ///< the solution (always inside the box)
   Outcome outcome = Outcome::kInvalidInput;
   Flags flags{};
-  int iterations = 0;                       ///< active-set iterations, all levels + tie-break
-  std::array<double, Levels> objective{};   ///< ||A_k x - b_k||^2 per level at x
-  std::array<BoundState, N> bound{};        ///< bound state per variable at x
-  std::array<std::int8_t, N> locked_at{};   ///< level at which the bound was fixed for lower levels, -1 if never
-  int active_bounds = 0;                    ///< variables in kLower/kUpper/kFixed
-  int free_dim = 0;                         ///< dimension of the freedom left after the last task level
+  int iterations = 0;                      ///< active-set iterations, all levels + tie-break
+  std::array<double, Levels> objective{};  ///< ||A_k x - b_k||^2 per level at x
+  std::array<BoundState, N> bound{};       ///< bound state per variable at x
+  std::array<std::int8_t, N> locked_at{};  ///< level at which the bound was fixed for lower levels, -1 if never
+  int active_bounds = 0;                   ///< variables in kLower/kUpper/kFixed
+  int free_dim = 0;                        ///< dimension of the freedom left after the last task level
 };
 
 }  // namespace wbl::hqp

@@ -52,6 +52,7 @@
 #include <Eigen/Core>
 
 #include "wbl/config.hpp"
+#include "wbl/index.hpp"
 #include "wbl/kmp/reference.hpp"
 #include "wbl/kmp/via_point.hpp"
 #include "wbl/status.hpp"
@@ -66,14 +67,14 @@ enum class DerivativeKernel : std::uint8_t {
 
 /// Run-time configuration of a Kmp, validated by init() (Status::kInvalidConfig on any violation).
 struct KmpConfig {
-  KmpHyperParams hyper{};                                      ///< length scale, lambda1, lambda2 (all > 0)
+  KmpHyperParams hyper{};  ///< length scale, lambda1, lambda2 (all > 0)
   DerivativeKernel derivative_kernel = DerivativeKernel::kAnalytic;
-  double fd_dt = 1e-3;                   ///< [s] finite-difference step (kFiniteDifference only), 0 < fd_dt < l
+  double fd_dt = 1e-3;  ///< [s] finite-difference step (kFiniteDifference only), 0 < fd_dt < l
   /// [length scales] reference points with |s - s_n| > cutoff * l are skipped (exp(-cutoff^2/2): 9 -> 2.6e-18).
   double kernel_cutoff = 9.0;
-  double via_replace_tolerance = 1e-3;   ///< [input units] kUpsert replaces an active via-point this close
-  double dont_care_variance = 1e3;       ///< [output units^2] a via row with sigma(r,r) >= this is dropped
-  double symmetry_tolerance = 1e-9;      ///< relative asymmetry allowed in a covariance (else kInvalidArgument)
+  double via_replace_tolerance = 1e-3;  ///< [input units] kUpsert replaces an active via-point this close
+  double dont_care_variance = 1e3;      ///< [output units^2] a via row with sigma(r,r) >= this is dropped
+  double symmetry_tolerance = 1e-9;     ///< relative asymmetry allowed in a covariance (else kInvalidArgument)
 };
 
 template <int InputDim, int OutputDim, int RefCapacity, int ViaCapacity, int DerivPairs = 0>
@@ -90,9 +91,9 @@ class Kmp {
   static constexpr int kRefCapacity = RefCapacity;
   static constexpr int kViaCapacity = ViaCapacity;
   static constexpr int kDerivPairs = DerivPairs;
-  static constexpr int kSysDim = RefCapacity * OutputDim;       ///< max rows of the base system
+  static constexpr int kSysDim = RefCapacity * OutputDim;                ///< max rows of the base system
   static constexpr int kSlots = ViaCapacity + kKmpMaxViaEditsPerUpdate;  ///< via slots incl. scratch
-  static constexpr int kViaRows = ViaCapacity * OutputDim;      ///< max rows of the Schur complement
+  static constexpr int kViaRows = ViaCapacity * OutputDim;               ///< max rows of the Schur complement
 
   using Config = KmpConfig;
   using Input = Eigen::Matrix<double, InputDim, 1>;
@@ -124,8 +125,8 @@ class Kmp {
   /// Atomic via-point update: applies `count` (<= kKmpMaxViaEditsPerUpdate) edits in order and re-solves once;
   /// ids_out[i] (optional, `count` entries) receives the handle of edit i's new via-point (kNoVia for kRemove).
   /// Statuses (model unchanged on all but kOk): kNotInitialized, kInvalidArgument (NaN/Inf, no observed row,
-  /// asymmetric sigma, count out of range), kNotPositiveDefinite (observed sigma, or the Schur complement: also when via-points
-  /// contradict each other numerically, e.g. two pinned points at the same input with different values),
+  /// asymmetric sigma, count out of range), kNotPositiveDefinite (observed sigma, or the Schur complement: also when
+  /// via-points contradict each other numerically, e.g. two pinned points at the same input with different values),
   /// kOutOfDomain (time via outside [t_1, t_N]), kCapacityExceeded (more than ViaCapacity active), kNotFound.
   [[nodiscard]] Status apply(const Edit* edits, int count, ViaId* ids_out = nullptr) noexcept;
   /// Insert, or replace the active via-point within via_replace_tolerance of via.s (one-edit apply()).
@@ -170,16 +171,16 @@ class Kmp {
     std::array<std::int8_t, OutputDim> compact;  ///< output row -> compact index or -1
     int m;                                       ///< observed rows
     int first;  ///< rows of F = L^-1 B above this are exactly zero (first reference within the cutoff, times O)
-    OutputCov sigma_obs;                         ///< Sigma[obs, obs] in the top-left m x m
+    OutputCov sigma_obs;  ///< Sigma[obs, obs] in the top-left m x m
     ViaId id;
   };
   /// One base system (K + lambda Sigma) with its cached via columns and Schur blocks.
   struct System {
     double lambda;
-    std::array<double, static_cast<std::size_t>(kSysDim) * kSysDim> linv;  ///< L^-1 (lower triangle), ld kSysDim
-    std::array<double, static_cast<std::size_t>(kSlots) * OutputDim * kSysDim> f;  ///< F = L^-1 B columns per slot
-    std::array<double, static_cast<std::size_t>(kSlots) * kSlots * OutputDim * OutputDim> cross;  ///< F_a^T F_b
-    std::array<std::array<double, static_cast<std::size_t>(kViaRows) * kViaRows>, 2> schur;  ///< LLT of S
+    std::array<double, to_index(kSysDim) * kSysDim> linv;                         ///< L^-1 (lower triangle), ld kSysDim
+    std::array<double, to_index(kSlots) * OutputDim * kSysDim> f;                 ///< F = L^-1 B columns per slot
+    std::array<double, to_index(kSlots) * kSlots * OutputDim * OutputDim> cross;  ///< F_a^T F_b
+    std::array<std::array<double, to_index(kViaRows) * kViaRows>, 2> schur;       ///< LLT of S
   };
 
   /// apply()'s scratch: the new active list (Schur order) and the scratch slots its edits filled.
@@ -200,7 +201,7 @@ class Kmp {
     }
     void erase(int pos) noexcept {
       for (int k = pos; k + 1 < n_list; ++k) {
-        list[static_cast<std::size_t>(k)] = list[static_cast<std::size_t>(k) + 1];
+        list[to_index(k)] = list[to_index(k) + 1];
       }
       --n_list;
     }
@@ -220,13 +221,13 @@ class Kmp {
   /// out (a.m x columns) = B_a^T X where X holds `columns` columns with stride kSysDim; out column-major, ld lda.
   void bt_times(const SlotData& a, const double* x, int columns, double* out, int lda) const noexcept;
   [[nodiscard]] double* f_col(System& sys, int slot, int c) noexcept {
-    return sys.f.data() + (static_cast<std::size_t>(slot) * OutputDim + c) * kSysDim;
+    return sys.f.data() + (to_index(slot) * OutputDim + c) * kSysDim;
   }
   [[nodiscard]] const double* f_col(const System& sys, int slot, int c) const noexcept {
-    return sys.f.data() + (static_cast<std::size_t>(slot) * OutputDim + c) * kSysDim;
+    return sys.f.data() + (to_index(slot) * OutputDim + c) * kSysDim;
   }
   [[nodiscard]] double* cross_block(System& sys, int a, int b) noexcept {
-    return sys.cross.data() + (static_cast<std::size_t>(a) * kSlots + b) * OutputDim * OutputDim;
+    return sys.cross.data() + (to_index(a) * kSlots + b) * OutputDim * OutputDim;
   }
   /// Assembles and factorises S for the slot list into sys.schur[buf]; false if not PD.
   [[nodiscard]] bool factor_schur(System& sys, const int* list, int n, int buf) noexcept;
@@ -273,7 +274,7 @@ class Kmp {
   int n_ = 0;  ///< count_ * OutputDim
   double inv_l2_ = 1.0;
   double inv_2l2_ = 0.5;
-  double cutoff_ = 9.0;  ///< [input units]
+  double cutoff_ = 9.0;   ///< [input units]
   bool uniform_ = false;  ///< time inputs on a uniform grid: queries use the exp recurrence
   double grid_h_ = 0.0;   ///< [s] grid step when uniform_
   Input in_min_ = Input::Zero();
@@ -282,7 +283,7 @@ class Kmp {
   std::array<Input, RefCapacity> s_{};
   std::array<double, RefCapacity> t_{};  ///< time inputs (InputDim == 1), for the binary-search window
   std::array<double, kSysDim> alpha0_{};
-  std::array<double, kSysDim> y_{};      ///< residual reference targets
+  std::array<double, kSysDim> y_{};                    ///< residual reference targets
   std::array<double, kSlots * OutputDim> b_alpha0_{};  ///< B_slot^T alpha0 (compact), system 0
   /// Weights, double-buffered: [alpha_ref (kSysDim) | alpha_via per slot, expanded to O rows (kSlots*O)].
   std::array<std::array<double, kSysDim + kSlots * OutputDim>, 2> alpha_{};
@@ -292,8 +293,8 @@ class Kmp {
   int n_active_ = 0;
   std::uint32_t next_serial_ = 1;
   std::array<System, 2> sys_;  ///< [0]: lambda1 (mean, and covariance if lambda2 == lambda1); [1]: lambda2
-  mutable std::array<double, static_cast<std::size_t>(OutputDim) * kSysDim> h_;  ///< predict() scratch
-  std::array<double, kSysDim> u_;  ///< apply() scratch: F alpha_via
+  mutable std::array<double, to_index(OutputDim) * kSysDim> h_;  ///< predict() scratch
+  std::array<double, kSysDim> u_;                                ///< apply() scratch: F alpha_via
 };
 
 }  // namespace wbl::kmp

@@ -40,19 +40,19 @@ enum class GoalVelocity : std::uint8_t {
 
 /// A task target (Algorithm 1 input s'*): EE position to reach at reference time t_via.
 struct Goal {
-  int id = 0;                               ///< 0 <= id < kReactiveGoalCapacity; the same id replaces its via-point
-  Vec3 ee_position = Vec3::Zero();          ///< [m] frame W
-  double t_via = 0.0;                       ///< [s] T-KMP time at which the EE passes ee_position, in [t_1, t_N]
+  int id = 0;                       ///< 0 <= id < kReactiveGoalCapacity; the same id replaces its via-point
+  Vec3 ee_position = Vec3::Zero();  ///< [m] frame W
+  double t_via = 0.0;               ///< [s] T-KMP time at which the EE passes ee_position, in [t_1, t_N]
   GoalVelocity velocity = GoalVelocity::kDontCare;
-  Vec3 ee_velocity = Vec3::Zero();          ///< [m/s] frame W (kGiven only), d p / d tau (reference time)
+  Vec3 ee_velocity = Vec3::Zero();  ///< [m/s] frame W (kGiven only), d p / d tau (reference time)
   /// true: use base_pose for the via-point's base rows (the caller placed the base, e.g. projected the M-KMP pose
   /// to a feasible one); false: Algorithm 1 step 2, the M-KMP pose for ee_position.
   bool base_given = false;
-  BaseVec base_pose = BaseVec::Zero();      ///< [x m, y m, yaw rad] frame W (base_given only)
+  BaseVec base_pose = BaseVec::Zero();  ///< [x m, y m, yaw rad] frame W (base_given only)
   /// [s] reference time, >= 0. > 0: the base reaches its via pose this long before t_via and stays near it (a
   /// second, base-only via-point of this goal at t_via - base_settle), so the arm makes the last approach from an
-  /// (almost) standing base. Used when the demonstrated base motion around the goal does not fit the placed pose. Skipped
-  /// (GoalResult::settled = false) when t_via - base_settle is not at least anchor_min_separation after t_now,
+  /// (almost) standing base. Used when the demonstrated base motion around the goal does not fit the placed pose.
+  /// Skipped (GoalResult::settled = false) when t_via - base_settle is not at least anchor_min_separation after t_now,
   /// when another goal's via-point is that close to it, or when the T-KMP via buffer has no room for it; a goal
   /// that needs room takes it from another goal's settle point. The base stays near the pose between the two
   /// via-points only if base_settle is short against the T-KMP kernel length (about one length or less): over a

@@ -3,8 +3,9 @@
 /// The learned reference trajectory {s_n, mu_n, Sigma_n} (paper §2.2.1) that GMR produces offline and a KMP is
 /// built from, as a fixed-capacity container. Shared contract between tools/ (learning, model files) and the
 /// firmware KMP.
-#include <Eigen/Core>
 #include <array>
+
+#include <Eigen/Core>
 
 namespace wbl::kmp {
 
@@ -43,7 +44,7 @@ struct KmpHyperParams {
 /// row-wise as given, so it must be consistent (velocity offsets = position gains) or zero.
 template <int InputDim, int OutputDim>
 struct AffinePrior {
-  Eigen::Matrix<double, OutputDim, 1> offset = Eigen::Matrix<double, OutputDim, 1>::Zero();         ///< f0(0)
+  Eigen::Matrix<double, OutputDim, 1> offset = Eigen::Matrix<double, OutputDim, 1>::Zero();              ///< f0(0)
   Eigen::Matrix<double, OutputDim, InputDim> gain = Eigen::Matrix<double, OutputDim, InputDim>::Zero();  ///< df0/ds
 };
 

@@ -2,8 +2,9 @@
 /// @file via_point.hpp
 /// Via-points ("new desired points", paper §2.2.2, Algorithm 1 steps 3-5) and the edits that insert, replace or
 /// remove them in a wbl::kmp::Kmp.
-#include <Eigen/Core>
 #include <cstdint>
+
+#include <Eigen/Core>
 
 namespace wbl::kmp {
 
@@ -43,8 +44,8 @@ enum class ViaEditKind : std::uint8_t {
 template <int InputDim, int OutputDim>
 struct ViaEdit {
   ViaEditKind kind = ViaEditKind::kUpsert;
-  ViaId target = kNoVia;                   ///< for kReplace / kRemove
-  ViaPoint<InputDim, OutputDim> via{};     ///< for kUpsert / kReplace
+  ViaId target = kNoVia;                ///< for kReplace / kRemove
+  ViaPoint<InputDim, OutputDim> via{};  ///< for kUpsert / kReplace
 };
 
 /// Flags of one query.

@@ -19,17 +19,17 @@ namespace wbl::model {
 
 /// What the demonstrations say about the task (detected by wbl_learn; all frame W).
 struct TaskMetadata {
-  double t_pick = 0.0;                     ///< [s] mean time the wrist is at the pick point A
-  double t_place = 0.0;                    ///< [s] mean time the wrist is at the place point B
-  double duration = 0.0;                   ///< [s] mean demonstration duration
-  Vec3 pick_position = Vec3::Zero();       ///< [m] A at the grasp height (object reference point)
-  Vec3 place_position = Vec3::Zero();      ///< [m] B at the grasp height
-  Vec3 contact_velocity = Vec3::Zero();    ///< [m/s] mean EE (wrist) velocity at t_pick
-  BaseVec base_at_pick = BaseVec::Zero();  ///< [m, m, rad] mean base pose at t_pick (pelvis mapped to the base)
-  BaseVec base_at_place = BaseVec::Zero(); ///< [m, m, rad] mean base pose at t_place
-  double arm_mount_x = 0.0;                ///< [m] pelvis -> base shift along the heading used when learning
-  std::uint32_t demo_count = 0;            ///< demonstrations the model was learned from
-  std::uint32_t gmm_components = 0;        ///< GMM states used for the T-KMP reference (provenance)
+  double t_pick = 0.0;                      ///< [s] mean time the wrist is at the pick point A
+  double t_place = 0.0;                     ///< [s] mean time the wrist is at the place point B
+  double duration = 0.0;                    ///< [s] mean demonstration duration
+  Vec3 pick_position = Vec3::Zero();        ///< [m] A at the grasp height (object reference point)
+  Vec3 place_position = Vec3::Zero();       ///< [m] B at the grasp height
+  Vec3 contact_velocity = Vec3::Zero();     ///< [m/s] mean EE (wrist) velocity at t_pick
+  BaseVec base_at_pick = BaseVec::Zero();   ///< [m, m, rad] mean base pose at t_pick (pelvis mapped to the base)
+  BaseVec base_at_place = BaseVec::Zero();  ///< [m, m, rad] mean base pose at t_place
+  double arm_mount_x = 0.0;                 ///< [m] pelvis -> base shift along the heading used when learning
+  std::uint32_t demo_count = 0;             ///< demonstrations the model was learned from
+  std::uint32_t gmm_components = 0;         ///< GMM states used for the T-KMP reference (provenance)
 };
 
 using TkmpReferenceSet = kmp::ReferenceSet<kTkmpInputDim, kTkmpOutputDim, kTkmpReferenceCapacity>;
@@ -49,27 +49,27 @@ struct ModelImage {
 /// Exactly which check failed (ModelError::problem). Each maps to one Status (see parse_model).
 enum class ModelProblem : std::uint8_t {
   kNone = 0,
-  kNullInput,             ///< data == nullptr (kInvalidArgument)
-  kTruncated,             ///< fewer bytes than the preamble or than the declared file size (kTruncated)
-  kBadMagic,              ///< first 4 bytes are not "WBLM" (kCorrupt)
-  kBadFileSize,           ///< declared file size disagrees with the layout implied by the counts (kCorrupt)
-  kBadChecksum,           ///< CRC-32 mismatch (kCorrupt)
-  kReservedNotZero,       ///< a reserved field is not 0 (kCorrupt)
-  kUnsupportedVersion,    ///< format version other than kModelFormatVersion (kVersionMismatch)
-  kDimensionMismatch,     ///< input/output dimension differs from config.hpp (kSizeMismatch)
-  kCountOutOfRange,       ///< reference count < 1 or > this build's capacity (kSizeMismatch)
-  kNonFinite,             ///< NaN or Inf (kInvalidArgument)
-  kNotPositiveDefinite,   ///< a covariance failed its Cholesky factorisation (kInvalidArgument)
-  kInputsNotIncreasing,   ///< T-KMP times not strictly increasing (kInvalidArgument)
-  kBadHyperParameter,     ///< length scale / lambda not > 0 or outside its plausible range, absolute or relative to
-                          ///< the inputs' spacing and extent (plausibility.hpp) (kInvalidArgument)
-  kBadMetadata,           ///< inconsistent task metadata, e.g. t_pick outside the T-KMP span (kInvalidArgument)
-  kImplausibleValue,      ///< finite but outside its physically plausible range (plausibility.hpp): a position
-                          ///< outside the workspace, a speed above the robot's, a negative time, a variance of
-                          ///< 1e300 (kInvalidArgument)
-  kIllConditioned,        ///< a covariance's condition bound trace(S) trace(S^-1) above the plausible maximum
-                          ///< (kInvalidArgument)
-  kInputsTooClose,        ///< two reference inputs closer than 1e-3 length scales: duplicates (kInvalidArgument)
+  kNullInput,            ///< data == nullptr (kInvalidArgument)
+  kTruncated,            ///< fewer bytes than the preamble or than the declared file size (kTruncated)
+  kBadMagic,             ///< first 4 bytes are not "WBLM" (kCorrupt)
+  kBadFileSize,          ///< declared file size disagrees with the layout implied by the counts (kCorrupt)
+  kBadChecksum,          ///< CRC-32 mismatch (kCorrupt)
+  kReservedNotZero,      ///< a reserved field is not 0 (kCorrupt)
+  kUnsupportedVersion,   ///< format version other than kModelFormatVersion (kVersionMismatch)
+  kDimensionMismatch,    ///< input/output dimension differs from config.hpp (kSizeMismatch)
+  kCountOutOfRange,      ///< reference count < 1 or > this build's capacity (kSizeMismatch)
+  kNonFinite,            ///< NaN or Inf (kInvalidArgument)
+  kNotPositiveDefinite,  ///< a covariance failed its Cholesky factorisation (kInvalidArgument)
+  kInputsNotIncreasing,  ///< T-KMP times not strictly increasing (kInvalidArgument)
+  kBadHyperParameter,    ///< length scale / lambda not > 0 or outside its plausible range, absolute or relative to
+                         ///< the inputs' spacing and extent (plausibility.hpp) (kInvalidArgument)
+  kBadMetadata,          ///< inconsistent task metadata, e.g. t_pick outside the T-KMP span (kInvalidArgument)
+  kImplausibleValue,     ///< finite but outside its physically plausible range (plausibility.hpp): a position
+                         ///< outside the workspace, a speed above the robot's, a negative time, a variance of
+                         ///< 1e300 (kInvalidArgument)
+  kIllConditioned,       ///< a covariance's condition bound trace(S) trace(S^-1) above the plausible maximum
+                         ///< (kInvalidArgument)
+  kInputsTooClose,       ///< two reference inputs closer than 1e-3 length scales: duplicates (kInvalidArgument)
 };
 
 [[nodiscard]] constexpr const char* to_string(ModelProblem p) noexcept {

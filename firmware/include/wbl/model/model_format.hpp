@@ -19,37 +19,37 @@ inline constexpr std::uint8_t kMagic[4] = {'W', 'B', 'L', 'M'};
 inline constexpr std::uint16_t kVersion = 1;
 
 // ---- preamble (frozen) ---------------------------------------------------------------------------------------------
-inline constexpr std::size_t kOffMagic = 0;     ///< u8[4]
-inline constexpr std::size_t kOffVersion = 4;   ///< u16
-inline constexpr std::size_t kOffReserved0 = 6; ///< u16, 0
-inline constexpr std::size_t kOffFileSize = 8;  ///< u32
+inline constexpr std::size_t kOffMagic = 0;      ///< u8[4]
+inline constexpr std::size_t kOffVersion = 4;    ///< u16
+inline constexpr std::size_t kOffReserved0 = 6;  ///< u16, 0
+inline constexpr std::size_t kOffFileSize = 8;   ///< u32
 inline constexpr std::size_t kPreambleSize = 12;
 inline constexpr std::size_t kCrcSize = 4;
 
 // ---- header, version 1 -------------------------------------------------------------------------------------------
-inline constexpr std::size_t kOffTkmpInputDim = 12;   ///< u16 (build: kTkmpInputDim)
-inline constexpr std::size_t kOffTkmpOutputDim = 14;  ///< u16 (kTkmpOutputDim)
-inline constexpr std::size_t kOffTkmpCapacity = 16;   ///< u16 writer's kTkmpReferenceCapacity (informational)
-inline constexpr std::size_t kOffTkmpCount = 18;      ///< u16 T-KMP reference points in the file
-inline constexpr std::size_t kOffMkmpInputDim = 20;   ///< u16 (kMkmpInputDim)
-inline constexpr std::size_t kOffMkmpOutputDim = 22;  ///< u16 (kMkmpOutputDim)
-inline constexpr std::size_t kOffMkmpCapacity = 24;   ///< u16 writer's kMkmpReferenceCapacity (informational)
-inline constexpr std::size_t kOffMkmpCount = 26;      ///< u16 M-KMP reference points in the file
-inline constexpr std::size_t kOffDemoCount = 28;      ///< u32
-inline constexpr std::size_t kOffGmmComponents = 32;  ///< u32
-inline constexpr std::size_t kOffReserved1 = 36;      ///< u32, 0
-inline constexpr std::size_t kOffTkmpHyper = 40;      ///< f64 length_scale [s], lambda1, lambda2
-inline constexpr std::size_t kOffMkmpHyper = 64;      ///< f64 length_scale [m], lambda1, lambda2
-inline constexpr std::size_t kOffPriorOffset = 88;    ///< f64[3] f0(0) [m, m, rad]
-inline constexpr std::size_t kOffPriorGain = 112;     ///< f64[3x3] row-major df0/dEE
-inline constexpr std::size_t kOffTask = 184;          ///< f64: t_pick, t_place, duration [s]
-inline constexpr std::size_t kOffPickPosition = 208;  ///< f64[3] [m]
-inline constexpr std::size_t kOffPlacePosition = 232; ///< f64[3] [m]
-inline constexpr std::size_t kOffContactVelocity = 256;///< f64[3] [m/s]
-inline constexpr std::size_t kOffBaseAtPick = 280;    ///< f64[3] [m, m, rad]
-inline constexpr std::size_t kOffBaseAtPlace = 304;   ///< f64[3] [m, m, rad]
-inline constexpr std::size_t kOffArmMountX = 328;     ///< f64 [m]
-inline constexpr std::size_t kHeaderSize = 336;       ///< first record
+inline constexpr std::size_t kOffTkmpInputDim = 12;      ///< u16 (build: kTkmpInputDim)
+inline constexpr std::size_t kOffTkmpOutputDim = 14;     ///< u16 (kTkmpOutputDim)
+inline constexpr std::size_t kOffTkmpCapacity = 16;      ///< u16 writer's kTkmpReferenceCapacity (informational)
+inline constexpr std::size_t kOffTkmpCount = 18;         ///< u16 T-KMP reference points in the file
+inline constexpr std::size_t kOffMkmpInputDim = 20;      ///< u16 (kMkmpInputDim)
+inline constexpr std::size_t kOffMkmpOutputDim = 22;     ///< u16 (kMkmpOutputDim)
+inline constexpr std::size_t kOffMkmpCapacity = 24;      ///< u16 writer's kMkmpReferenceCapacity (informational)
+inline constexpr std::size_t kOffMkmpCount = 26;         ///< u16 M-KMP reference points in the file
+inline constexpr std::size_t kOffDemoCount = 28;         ///< u32
+inline constexpr std::size_t kOffGmmComponents = 32;     ///< u32
+inline constexpr std::size_t kOffReserved1 = 36;         ///< u32, 0
+inline constexpr std::size_t kOffTkmpHyper = 40;         ///< f64 length_scale [s], lambda1, lambda2
+inline constexpr std::size_t kOffMkmpHyper = 64;         ///< f64 length_scale [m], lambda1, lambda2
+inline constexpr std::size_t kOffPriorOffset = 88;       ///< f64[3] f0(0) [m, m, rad]
+inline constexpr std::size_t kOffPriorGain = 112;        ///< f64[3x3] row-major df0/dEE
+inline constexpr std::size_t kOffTask = 184;             ///< f64: t_pick, t_place, duration [s]
+inline constexpr std::size_t kOffPickPosition = 208;     ///< f64[3] [m]
+inline constexpr std::size_t kOffPlacePosition = 232;    ///< f64[3] [m]
+inline constexpr std::size_t kOffContactVelocity = 256;  ///< f64[3] [m/s]
+inline constexpr std::size_t kOffBaseAtPick = 280;       ///< f64[3] [m, m, rad]
+inline constexpr std::size_t kOffBaseAtPlace = 304;      ///< f64[3] [m, m, rad]
+inline constexpr std::size_t kOffArmMountX = 328;        ///< f64 [m]
+inline constexpr std::size_t kHeaderSize = 336;          ///< first record
 
 /// Largest file a host tool reads as a model (the wbl::io::read_file cap): 1 MiB, 15x the largest model any build
 /// with the default capacities accepts (68 948 bytes). A bigger file is not a model and is refused before it is read.

@@ -4,8 +4,8 @@
 /// bus load of the message table (PROTOCOL.md §3).
 ///   CC: 47 + 8n + floor((34 + 8n - 1) / 4) bits (SOF..CRC stuffable; = can-utils canframelen worst case, 135 @ n=8)
 ///   FD: nominal phase SOF..BRS (17 bits + up to 4 stuff bits) + CRC delimiter, ACK, ACK delimiter, EOF, IFS (13);
-///       data phase ESI, DLC, data (stuffable, continuing the arbitration stuffing), stuff count (4), CRC (17 if n <= 16
-///       else 21) and its fixed stuff bits (6 or 7).
+///       data phase ESI, DLC, data (stuffable, continuing the arbitration stuffing), stuff count (4), CRC (17 if n <=
+///       16 else 21) and its fixed stuff bits (6 or 7).
 #include <cstdint>
 
 #include "wbl/protocol/catalog.hpp"
@@ -22,9 +22,9 @@ struct FrameBits {
 }
 
 [[nodiscard]] constexpr FrameBits fd_frame_bits_worst(std::uint32_t n) noexcept {
-  const std::uint32_t stuffable = 22u + 8u * n;           // SOF..data field
+  const std::uint32_t stuffable = 22u + 8u * n;  // SOF..data field
   const std::uint32_t stuff_total = (stuffable - 1u) / 4u;
-  const std::uint32_t stuff_nominal = (17u - 1u) / 4u;    // the ones that can fall before the BRS sample point
+  const std::uint32_t stuff_nominal = (17u - 1u) / 4u;  // the ones that can fall before the BRS sample point
   const std::uint32_t crc = n <= 16 ? 17u : 21u;
   const std::uint32_t fixed_stuff = n <= 16 ? 6u : 7u;
   return {17u + stuff_nominal + 13u, 1u + 4u + 8u * n + (stuff_total - stuff_nominal) + 4u + crc + fixed_stuff};

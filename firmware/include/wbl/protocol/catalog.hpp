@@ -12,6 +12,7 @@
 #include <cstdint>
 
 #include "wbl/config.hpp"
+#include "wbl/index.hpp"
 
 namespace wbl::protocol {
 
@@ -24,12 +25,12 @@ inline constexpr double kMaxBusLoad = 0.50;                  ///< budget: worst-
 
 /// 11-bit identifiers: lower = higher priority.
 namespace msg_id {
-inline constexpr std::uint32_t kStop = 0x010;        ///< controller (or any node) -> gateway: stop now, latched
-inline constexpr std::uint32_t kClear = 0x011;       ///< controller -> gateway: clear the latched stop
-inline constexpr std::uint32_t kArmCmd = 0x100;      ///< controller -> gateway, 1 kHz
-inline constexpr std::uint32_t kBaseCmd = 0x101;     ///< controller -> gateway, 500 Hz
-inline constexpr std::uint32_t kArmState = 0x200;    ///< gateway -> controller, 1 kHz
-inline constexpr std::uint32_t kBaseOdom = 0x201;    ///< gateway -> controller, 500 Hz
+inline constexpr std::uint32_t kStop = 0x010;           ///< controller (or any node) -> gateway: stop now, latched
+inline constexpr std::uint32_t kClear = 0x011;          ///< controller -> gateway: clear the latched stop
+inline constexpr std::uint32_t kArmCmd = 0x100;         ///< controller -> gateway, 1 kHz
+inline constexpr std::uint32_t kBaseCmd = 0x101;        ///< controller -> gateway, 500 Hz
+inline constexpr std::uint32_t kArmState = 0x200;       ///< gateway -> controller, 1 kHz
+inline constexpr std::uint32_t kBaseOdom = 0x201;       ///< gateway -> controller, 500 Hz
 inline constexpr std::uint32_t kCtrlHeartbeat = 0x700;  ///< controller -> gateway, 10 Hz
 inline constexpr std::uint32_t kGwHeartbeat = 0x701;    ///< gateway -> controller, 10 Hz
 }  // namespace msg_id
@@ -55,7 +56,7 @@ struct SignalSpec {
   bool is_signed;           ///< two's complement raw value
   double factor;            ///< physical = raw * factor + offset
   double offset;
-  double min;               ///< physical range: the decoder rejects, the encoder refuses values outside it
+  double min;  ///< physical range: the decoder rejects, the encoder refuses values outside it
   double max;
   const char* unit;
   SignalKind kind;
@@ -66,9 +67,9 @@ enum class ChecksumKind : std::uint8_t { kCrc8, kCrc16 };
 struct MessageSpec {
   const char* name;
   std::uint32_t id;
-  std::uint8_t length;          ///< [byte] exact payload length (the decoder rejects any other)
-  bool fd;                      ///< CAN FD frame (with BRS)
-  std::uint32_t period_us;      ///< [us] cycle time; 0 = event frame
+  std::uint8_t length;             ///< [byte] exact payload length (the decoder rejects any other)
+  bool fd;                         ///< CAN FD frame (with BRS)
+  std::uint32_t period_us;         ///< [us] cycle time; 0 = event frame
   std::uint32_t budget_period_us;  ///< [us] shortest interval the sender may use (bus-load budget)
   Node sender;
   const SignalSpec* signals;
@@ -111,12 +112,21 @@ template <std::size_t N>
 constexpr void arm_block(std::array<SignalSpec, N>& s, std::size_t head, std::uint16_t q_bit, std::uint16_t dq_bit,
                          std::uint16_t tau_bit) {
   for (std::size_t j = 0; j < kArmDof; ++j) {
-    s[head + j] = {kQNames[j], static_cast<std::uint16_t>(q_bit + 32 * j), 32, true, kQFactor, 0.0, -kQLimit, kQLimit,
-                   "rad", SignalKind::kValue};
-    s[head + kArmDof + j] = {kDqNames[j], static_cast<std::uint16_t>(dq_bit + 16 * j), 16, true, kDqFactor, 0.0,
-                             -kDqLimit, kDqLimit, "rad/s", SignalKind::kValue};
-    s[head + 2 * kArmDof + j] = {kTauNames[j], static_cast<std::uint16_t>(tau_bit + 16 * j), 16, true, kTauFactor,
-                                 0.0, -kTauLimit, kTauLimit, "Nm", SignalKind::kValue};
+    s[head + j] = {kQNames[j], static_cast<std::uint16_t>(q_bit + 32 * j),
+                   32,         true,
+                   kQFactor,   0.0,
+                   -kQLimit,   kQLimit,
+                   "rad",      SignalKind::kValue};
+    s[head + kArmDof + j] = {kDqNames[j], static_cast<std::uint16_t>(dq_bit + 16 * j),
+                             16,          true,
+                             kDqFactor,   0.0,
+                             -kDqLimit,   kDqLimit,
+                             "rad/s",     SignalKind::kValue};
+    s[head + 2 * kArmDof + j] = {kTauNames[j], static_cast<std::uint16_t>(tau_bit + 16 * j),
+                                 16,           true,
+                                 kTauFactor,   0.0,
+                                 -kTauLimit,   kTauLimit,
+                                 "Nm",         SignalKind::kValue};
   }
 }
 
@@ -212,7 +222,15 @@ inline constexpr std::array<SignalSpec, 5> kGwHbSignals = {{
 
 /// Index of each message in kMessages.
 enum class MessageKind : std::uint8_t {
-  kStop = 0, kClear, kArmCmd, kBaseCmd, kArmState, kBaseOdom, kCtrlHeartbeat, kGwHeartbeat, kCount
+  kStop = 0,
+  kClear,
+  kArmCmd,
+  kBaseCmd,
+  kArmState,
+  kBaseOdom,
+  kCtrlHeartbeat,
+  kGwHeartbeat,
+  kCount
 };
 inline constexpr int kMessageCount = static_cast<int>(MessageKind::kCount);
 
@@ -222,7 +240,8 @@ inline constexpr std::array<MessageSpec, kMessageCount> kMessages = {{
     {"CLEAR", msg_id::kClear, 8, false, 0, 100'000, Node::kController, kClearSignals.data(), kClearSignals.size(),
      ChecksumKind::kCrc8, "Clears the gateway's latched stop (KEY must be 0xC1EA)."},
     {"ARM_CMD", msg_id::kArmCmd, 64, true, 1'000, 1'000, Node::kController, kArmCmdSignals.data(),
-     kArmCmdSignals.size(), ChecksumKind::kCrc16, "Arm joint impedance command q*, dq*, tau (HOLD = hold position); GRIPPER = close the hand."},
+     kArmCmdSignals.size(), ChecksumKind::kCrc16,
+     "Arm joint impedance command q*, dq*, tau (HOLD = hold position); GRIPPER = close the hand."},
     {"BASE_CMD", msg_id::kBaseCmd, 12, true, 2'000, 2'000, Node::kController, kBaseCmdSignals.data(),
      kBaseCmdSignals.size(), ChecksumKind::kCrc16, "Base body-frame twist (STOP = zero velocity now)."},
     {"ARM_STATE", msg_id::kArmState, 64, true, 1'000, 1'000, Node::kGateway, kArmStateSignals.data(),
@@ -235,9 +254,7 @@ inline constexpr std::array<MessageSpec, kMessageCount> kMessages = {{
      kGwHbSignals.size(), ChecksumKind::kCrc8, "Gateway liveness, latch reasons, corrupt-frame count."},
 }};
 
-[[nodiscard]] constexpr const MessageSpec& spec(MessageKind k) noexcept {
-  return kMessages[static_cast<std::size_t>(k)];
-}
+[[nodiscard]] constexpr const MessageSpec& spec(MessageKind k) noexcept { return kMessages[to_index(k)]; }
 
 /// Message kind of an 11-bit identifier; false if the ID is not in the protocol.
 [[nodiscard]] constexpr bool kind_of(std::uint32_t id, MessageKind& out) noexcept {
@@ -257,12 +274,12 @@ enum class NodeState : std::uint8_t { kInit = 0, kRunning = 1, kFaulted = 2 };
 
 /// GW_HEARTBEAT LATCH_REASON bits (why the gateway is latched).
 namespace latch_bit {
-inline constexpr std::uint8_t kStopFrame = 0x01;        ///< a STOP frame arrived
-inline constexpr std::uint8_t kCommandTimeout = 0x02;   ///< no valid ARM_CMD / BASE_CMD within the timeout
-inline constexpr std::uint8_t kHeartbeatTimeout = 0x04; ///< no valid CTRL_HEARTBEAT within its timeout
-inline constexpr std::uint8_t kSequence = 0x08;         ///< command counter jumped by more than allowed
+inline constexpr std::uint8_t kStopFrame = 0x01;           ///< a STOP frame arrived
+inline constexpr std::uint8_t kCommandTimeout = 0x02;      ///< no valid ARM_CMD / BASE_CMD within the timeout
+inline constexpr std::uint8_t kHeartbeatTimeout = 0x04;    ///< no valid CTRL_HEARTBEAT within its timeout
+inline constexpr std::uint8_t kSequence = 0x08;            ///< command counter jumped by more than allowed
 inline constexpr std::uint8_t kImplausibleCommand = 0x10;  ///< a command no robot can follow (plausibility.hpp)
-inline constexpr std::uint8_t kTwoSenders = 0x20;       ///< two sources on a command ID
+inline constexpr std::uint8_t kTwoSenders = 0x20;          ///< two sources on a command ID
 }  // namespace latch_bit
 
 }  // namespace wbl::protocol

@@ -34,11 +34,11 @@ void set_bits(std::uint8_t* data, unsigned start, unsigned length, std::uint64_t
 // ---- Typed messages -------------------------------------------------------------------------------------------
 struct ArmCommandMsg {
   std::uint8_t counter = 0;
-  bool hold = false;       ///< hold the current position, ignore q/dq/tau
-  bool gripper = false;    ///< close the gripper (grasp); kept while holding
-  hal::ArmArray q{};       ///< [rad]
-  hal::ArmArray dq{};      ///< [rad/s]
-  hal::ArmArray tau{};     ///< [Nm]
+  bool hold = false;     ///< hold the current position, ignore q/dq/tau
+  bool gripper = false;  ///< close the gripper (grasp); kept while holding
+  hal::ArmArray q{};     ///< [rad]
+  hal::ArmArray dq{};    ///< [rad/s]
+  hal::ArmArray tau{};   ///< [Nm]
 };
 struct ArmStateMsg {
   std::uint8_t counter = 0;

@@ -11,7 +11,7 @@
 namespace wbl::protocol {
 
 [[nodiscard]] constexpr std::uint8_t crc8_j1850_update(std::uint8_t crc, const std::uint8_t* data,
-                                                        std::size_t n) noexcept {
+                                                       std::size_t n) noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     crc = static_cast<std::uint8_t>(crc ^ data[i]);
     for (int b = 0; b < 8; ++b) {
@@ -22,7 +22,7 @@ namespace wbl::protocol {
 }
 
 [[nodiscard]] constexpr std::uint16_t crc16_ccitt_update(std::uint16_t crc, const std::uint8_t* data,
-                                                          std::size_t n) noexcept {
+                                                         std::size_t n) noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     crc = static_cast<std::uint16_t>(crc ^ (static_cast<std::uint16_t>(data[i]) << 8));
     for (int b = 0; b < 8; ++b) {

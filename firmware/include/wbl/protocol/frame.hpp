@@ -7,8 +7,8 @@
 
 namespace wbl::protocol {
 
-inline constexpr std::uint8_t kCanCcMaxLen = 8;   ///< [byte] classic CAN payload
-inline constexpr std::uint8_t kCanFdMaxLen = 64;  ///< [byte] CAN FD payload
+inline constexpr std::uint8_t kCanCcMaxLen = 8;         ///< [byte] classic CAN payload
+inline constexpr std::uint8_t kCanFdMaxLen = 64;        ///< [byte] CAN FD payload
 inline constexpr std::uint32_t kSffMask = 0x7FFu;       ///< 11-bit identifier
 inline constexpr std::uint32_t kEffMask = 0x1FFFFFFFu;  ///< 29-bit identifier
 

@@ -29,14 +29,14 @@ namespace wbl::protocol {
 enum class GatewayMode : std::uint8_t { kIdle, kActive, kLatched };
 
 struct GatewayConfig {
-  hal::TimeUs command_timeout_us = 20'000;    ///< [us] watchdog on ARM_CMD and BASE_CMD (each, once followed)
-  hal::TimeUs heartbeat_timeout_us = 350'000; ///< [us] watchdog on CTRL_HEARTBEAT (once seen)
-  std::uint8_t max_counter_delta = 5;         ///< larger command counter jumps latch kSequence
-  hal::TimeUs arm_state_period_us = 1'000;    ///< [us] ARM_STATE cycle
-  hal::TimeUs base_odom_period_us = 2'000;    ///< [us] BASE_ODOM cycle
-  hal::TimeUs heartbeat_period_us = 100'000;  ///< [us] GW_HEARTBEAT cycle
-  PhysicalLimits limits{};                    ///< what a command may ask for (plausibility.hpp)
-  std::uint8_t two_sender_resumes = 3;        ///< resumes after a repeat within 32 frames that mean two senders
+  hal::TimeUs command_timeout_us = 20'000;     ///< [us] watchdog on ARM_CMD and BASE_CMD (each, once followed)
+  hal::TimeUs heartbeat_timeout_us = 350'000;  ///< [us] watchdog on CTRL_HEARTBEAT (once seen)
+  std::uint8_t max_counter_delta = 5;          ///< larger command counter jumps latch kSequence
+  hal::TimeUs arm_state_period_us = 1'000;     ///< [us] ARM_STATE cycle
+  hal::TimeUs base_odom_period_us = 2'000;     ///< [us] BASE_ODOM cycle
+  hal::TimeUs heartbeat_period_us = 100'000;   ///< [us] GW_HEARTBEAT cycle
+  PhysicalLimits limits{};                     ///< what a command may ask for (plausibility.hpp)
+  std::uint8_t two_sender_resumes = 3;         ///< resumes after a repeat within 32 frames that mean two senders
   [[nodiscard]] Status validate() const noexcept;
 };
 
@@ -49,12 +49,12 @@ std::size_t describe_latch_reasons(std::uint8_t reasons, char* buf, std::size_t 
 struct GatewayStats {
   std::uint32_t arm_cmds = 0, base_cmds = 0;  ///< accepted command frames
   std::uint32_t stops = 0, clears = 0;
-  std::uint32_t corrupt = 0;    ///< known ID rejected by the decoder
-  std::uint32_t unknown = 0;    ///< ID not in the protocol, or a frame only the gateway sends
-  std::uint32_t repeated = 0;   ///< counter not advanced, same content
+  std::uint32_t corrupt = 0;      ///< known ID rejected by the decoder
+  std::uint32_t unknown = 0;      ///< ID not in the protocol, or a frame only the gateway sends
+  std::uint32_t repeated = 0;     ///< counter not advanced, same content
   std::uint32_t conflicting = 0;  ///< counter not advanced, other content (two senders)
   std::uint32_t implausible = 0;  ///< commands refused by the plausibility checks
-  std::uint32_t lost = 0;       ///< counter steps > 1
+  std::uint32_t lost = 0;         ///< counter steps > 1
 };
 
 /// What the drives should do this cycle.
@@ -82,8 +82,12 @@ class GatewayNode {
   [[nodiscard]] Status make_base_odom(const hal::BaseState& s, CanFrame& out) noexcept;
   [[nodiscard]] Status make_heartbeat(CanFrame& out) noexcept;
   /// Periodic schedule helpers: true (and re-armed) when the frame is due at `now`.
-  [[nodiscard]] bool arm_state_due(hal::TimeUs now) noexcept { return due(next_arm_us_, cfg_.arm_state_period_us, now); }
-  [[nodiscard]] bool base_odom_due(hal::TimeUs now) noexcept { return due(next_odom_us_, cfg_.base_odom_period_us, now); }
+  [[nodiscard]] bool arm_state_due(hal::TimeUs now) noexcept {
+    return due(next_arm_us_, cfg_.arm_state_period_us, now);
+  }
+  [[nodiscard]] bool base_odom_due(hal::TimeUs now) noexcept {
+    return due(next_odom_us_, cfg_.base_odom_period_us, now);
+  }
   [[nodiscard]] bool heartbeat_due(hal::TimeUs now) noexcept { return due(next_hb_us_, cfg_.heartbeat_period_us, now); }
 
   [[nodiscard]] GatewayMode mode() const noexcept { return mode_; }

@@ -45,9 +45,9 @@ inline constexpr std::uint16_t kArmEchoLag = 1u << 7;
 inline constexpr std::uint16_t kBaseEchoLag = 1u << 8;
 inline constexpr std::uint16_t kGatewayLatched = 1u << 9;
 inline constexpr std::uint16_t kBusOff = 1u << 10;
-inline constexpr std::uint16_t kTxFailed = 1u << 11;   ///< a command could not be sent (ENOBUFS after retries)
-inline constexpr std::uint16_t kBadCommand = 1u << 12; ///< the controller asked for NaN/Inf (not encodable)
-inline constexpr std::uint16_t kOperator = 1u << 13;   ///< stop requested by the application
+inline constexpr std::uint16_t kTxFailed = 1u << 11;          ///< a command could not be sent (ENOBUFS after retries)
+inline constexpr std::uint16_t kBadCommand = 1u << 12;        ///< the controller asked for NaN/Inf (not encodable)
+inline constexpr std::uint16_t kOperator = 1u << 13;          ///< stop requested by the application
 inline constexpr std::uint16_t kImplausibleState = 1u << 14;  ///< a state frame no robot produces (plausibility.hpp)
 inline constexpr std::uint16_t kTwoSenders = 1u << 15;        ///< two sources on a state ID
 }  // namespace link_fault
@@ -59,20 +59,20 @@ inline constexpr std::uint16_t kTwoSenders = 1u << 15;        ///< two sources o
 std::size_t describe_link_faults(std::uint16_t faults, char* buf, std::size_t size) noexcept;
 
 struct StreamConfig {
-  hal::TimeUs timeout_us;              ///< [us] max age of the last valid frame
-  std::uint8_t max_counter_delta;      ///< largest accepted counter step (1 = no loss tolerated)
-  std::uint8_t max_consecutive_errors; ///< invalid frames in a row that fault the stream
+  hal::TimeUs timeout_us;               ///< [us] max age of the last valid frame
+  std::uint8_t max_counter_delta;       ///< largest accepted counter step (1 = no loss tolerated)
+  std::uint8_t max_consecutive_errors;  ///< invalid frames in a row that fault the stream
 };
 
 struct LinkMonitorConfig {
-  StreamConfig arm{3'000, 3, 3};        ///< ARM_STATE every 1 ms
-  StreamConfig base{4'000, 2, 2};       ///< BASE_ODOM every 2 ms
-  hal::TimeUs heartbeat_timeout_us = 350'000;  ///< GW_HEARTBEAT every 100 ms
-  hal::TimeUs startup_grace_us = 500'000;      ///< [us] first state frames must arrive within this after start()
-  std::uint8_t max_echo_lag = 8;               ///< commands in flight before the echo is called stale
+  StreamConfig arm{3'000, 3, 3};                     ///< ARM_STATE every 1 ms
+  StreamConfig base{4'000, 2, 2};                    ///< BASE_ODOM every 2 ms
+  hal::TimeUs heartbeat_timeout_us = 350'000;        ///< GW_HEARTBEAT every 100 ms
+  hal::TimeUs startup_grace_us = 500'000;            ///< [us] first state frames must arrive within this after start()
+  std::uint8_t max_echo_lag = 8;                     ///< commands in flight before the echo is called stale
   hal::TimeUs control_period_us = kControlPeriodUs;  ///< how often step() runs (for the latency bound)
-  PhysicalLimits limits{};                     ///< what a measured state may be (plausibility.hpp)
-  std::uint8_t two_sender_resumes = 3;         ///< resumes after a repeat within 32 frames that mean two senders
+  PhysicalLimits limits{};                           ///< what a measured state may be (plausibility.hpp)
+  std::uint8_t two_sender_resumes = 3;               ///< resumes after a repeat within 32 frames that mean two senders
   /// kInvalidConfig unless every state timeout + control period <= kMaxStopLatencyUs, deltas >= 1, errors >= 1,
   /// the limits are valid and two_sender_resumes >= 1.
   [[nodiscard]] Status validate() const noexcept;
@@ -80,12 +80,12 @@ struct LinkMonitorConfig {
 
 struct LinkStats {
   std::uint32_t arm_frames = 0, base_frames = 0, heartbeats = 0;  ///< valid frames
-  std::uint32_t lost = 0;        ///< frames missing according to counter steps
-  std::uint32_t repeated = 0;    ///< delta-0 frames with the last accepted content, rejected
-  std::uint32_t conflicting = 0; ///< delta-0 frames with other content (two senders), rejected
-  std::uint32_t implausible = 0; ///< frames refused by the plausibility checks
-  std::uint32_t corrupt = 0;     ///< known ID, rejected by the decoder (CRC, length, range, format)
-  std::uint32_t unknown = 0;     ///< IDs not in the protocol (ignored)
+  std::uint32_t lost = 0;                                         ///< frames missing according to counter steps
+  std::uint32_t repeated = 0;     ///< delta-0 frames with the last accepted content, rejected
+  std::uint32_t conflicting = 0;  ///< delta-0 frames with other content (two senders), rejected
+  std::uint32_t implausible = 0;  ///< frames refused by the plausibility checks
+  std::uint32_t corrupt = 0;      ///< known ID, rejected by the decoder (CRC, length, range, format)
+  std::uint32_t unknown = 0;      ///< IDs not in the protocol (ignored)
   std::uint32_t error_frames = 0;
   std::uint32_t rx_dropped = 0;  ///< kernel queue overflows (SO_RXQ_OVFL deltas)
 };
@@ -107,8 +107,14 @@ class LinkMonitor {
   /// A driver error frame (CAN_ERR_* class bits); bus-off faults the link.
   void on_error_frame(std::uint32_t err_class, bool bus_off, hal::TimeUs now) noexcept;
   void on_rx_dropped(std::uint32_t n) noexcept { stats_.rx_dropped += n; }
-  void on_arm_cmd_sent(std::uint8_t counter) noexcept { arm_sent_ = counter; arm_sent_any_ = true; }
-  void on_base_cmd_sent(std::uint8_t counter) noexcept { base_sent_ = counter; base_sent_any_ = true; }
+  void on_arm_cmd_sent(std::uint8_t counter) noexcept {
+    arm_sent_ = counter;
+    arm_sent_any_ = true;
+  }
+  void on_base_cmd_sent(std::uint8_t counter) noexcept {
+    base_sent_ = counter;
+    base_sent_any_ = true;
+  }
   /// Latches `fault_bits` (e.g. kTxFailed, kOperator) at `now`.
   void raise(std::uint16_t fault_bits, hal::TimeUs now) noexcept;
 
@@ -148,7 +154,8 @@ class LinkMonitor {
   };
   static constexpr hal::TimeUs kNever = ~hal::TimeUs{0};
   /// Shared acceptance of a valid frame; returns false if the counter check rejected it.
-  bool accept(Stream& s, const StreamConfig& c, std::uint8_t counter, std::uint16_t seq_fault, hal::TimeUs now) noexcept;
+  bool accept(Stream& s, const StreamConfig& c, std::uint8_t counter, std::uint16_t seq_fault,
+              hal::TimeUs now) noexcept;
   /// A repeated counter: stale if `same`, else two senders. Always false (rejected).
   bool on_repeat(Stream& s, bool same, hal::TimeUs now) noexcept;
   /// Refuses an implausible frame (keeps the first finding). Returns true if `f` is a finding.
@@ -162,7 +169,7 @@ class LinkMonitor {
   bool configured_ = false;
   hal::TimeUs start_us_ = 0;
   Stream arm_{}, base_{};
-  ArmStateMsg arm_last_{};   // last accepted (plausibility steps, repeated-content comparison)
+  ArmStateMsg arm_last_{};  // last accepted (plausibility steps, repeated-content comparison)
   BaseOdomMsg base_last_{};
   PlausibilityFinding finding_{};
   MessageKind finding_kind_ = MessageKind::kCount;

@@ -30,9 +30,9 @@
 namespace wbl::protocol {
 
 struct PhysicalLimits {
-  hal::ArmArray q_min = kinematics::panda::kQMin;    ///< [rad]
-  hal::ArmArray q_max = kinematics::panda::kQMax;    ///< [rad]
-  hal::ArmArray dq_max = kinematics::panda::kDqMax;  ///< [rad/s]
+  hal::ArmArray q_min = kinematics::panda::kQMin;      ///< [rad]
+  hal::ArmArray q_max = kinematics::panda::kQMax;      ///< [rad]
+  hal::ArmArray dq_max = kinematics::panda::kDqMax;    ///< [rad/s]
   hal::ArmArray tau_max = kinematics::panda::kTauMax;  ///< [Nm] commands only (measured torques peak in contacts)
   double base_speed_max = kinematics::mobile_base::kVelMax[0];     ///< [m/s] |(vx, vy)|, frame B
   double base_yaw_rate_max = kinematics::mobile_base::kVelMax[2];  ///< [rad/s]
@@ -52,12 +52,12 @@ struct PhysicalLimits {
 /// What was implausible.
 enum class Implausible : std::uint8_t {
   kNone = 0,
-  kJointPosition,  ///< q outside the joint limits + margin (state) / q* (command)
-  kJointVelocity,  ///< |dq| above the limit
-  kJointTorque,    ///< |tau| above the limit (commands)
-  kJointStep,      ///< q moved further than the joint can in the elapsed time
-  kBaseVelocity,   ///< |(vx, vy)| above the limit
-  kBaseYawRate,    ///< |wz| above the limit
+  kJointPosition,     ///< q outside the joint limits + margin (state) / q* (command)
+  kJointVelocity,     ///< |dq| above the limit
+  kJointTorque,       ///< |tau| above the limit (commands)
+  kJointStep,         ///< q moved further than the joint can in the elapsed time
+  kBaseVelocity,      ///< |(vx, vy)| above the limit
+  kBaseYawRate,       ///< |wz| above the limit
   kBasePositionStep,  ///< the odometry position jumped
   kBaseYawStep,       ///< the odometry heading jumped (modulo 2 pi)
 };

@@ -54,8 +54,8 @@ inline constexpr double kUnchangedTolerance = 0.005;  ///< [m] target moves smal
 // Automatic reach via times are short on purpose: a via-point much more than a T-KMP kernel length (2 s) after the
 // update's anchor lets the reference fall back to the demonstration in between and swing out to the target late;
 // the governed reference clock keeps the shorter approach within the speed caps.
-inline constexpr double kMinReachLead = 1.5;          ///< [s] run time: automatic reach via time at least this far
-inline constexpr double kAutoReachSpeed = 0.5;        ///< [m/s] automatic reach via time: distance / this speed
+inline constexpr double kMinReachLead = 1.5;    ///< [s] run time: automatic reach via time at least this far
+inline constexpr double kAutoReachSpeed = 0.5;  ///< [m/s] automatic reach via time: distance / this speed
 /// [s] run time: ... but at most the T-KMP kernel length ahead (SkillConfig's 2 s default), so that the reference
 /// goes to the target instead of falling back to the demonstration first; the governed clock keeps a longer
 /// distance within the speed caps
@@ -77,25 +77,25 @@ inline constexpr double kBaseSettleMinLead = 2.0 * kBaseSettleLead;
 
 /// What the demonstrations say about the task (model metadata), in reference time.
 struct TaskKnowledge {
-  Vec3 pick_position = Vec3::Zero();     ///< [m] W, demonstrated pick point A
-  Vec3 place_position = Vec3::Zero();    ///< [m] W, demonstrated place point B
-  Vec3 contact_velocity = Vec3::Zero();  ///< [m/s] W, demonstrated EE velocity at the pick
-  double tau_pick = 0.0;                 ///< [s] T-KMP time of the demonstrated pick
-  double tau_place = 0.0;                ///< [s] T-KMP time of the demonstrated place
-  double tau_begin = 0.0, tau_end = 0.0; ///< [s] T-KMP span
+  Vec3 pick_position = Vec3::Zero();      ///< [m] W, demonstrated pick point A
+  Vec3 place_position = Vec3::Zero();     ///< [m] W, demonstrated place point B
+  Vec3 contact_velocity = Vec3::Zero();   ///< [m/s] W, demonstrated EE velocity at the pick
+  double tau_pick = 0.0;                  ///< [s] T-KMP time of the demonstrated pick
+  double tau_place = 0.0;                 ///< [s] T-KMP time of the demonstrated place
+  double tau_begin = 0.0, tau_end = 0.0;  ///< [s] T-KMP span
 };
 
 /// Why a target was not turned into a goal (GoalEvent::refusal).
 enum class GoalRefusal : std::uint8_t {
   kNone = 0,
-  kNonFinite,        ///< NaN/Inf in the observation
-  kBadRole,          ///< role or intent not one of the enumerators
-  kPickNotInSkill,   ///< a pick asked of a reaching skill (SkillConfig::grasp off)
-  kViaInPast,        ///< the requested via time is not after the update's anchor
-  kViaOutsideSpan,   ///< the via time maps outside the T-KMP span
-  kMkmpFailed,       ///< the M-KMP could not give a base pose
-  kUnreachable,      ///< no base pose clears the obstacles with the target in reach (PlannedGoal::placement says why)
-  kUpdateFailed,     ///< the T-KMP update failed (status in the event); the previous reference stays
+  kNonFinite,       ///< NaN/Inf in the observation
+  kBadRole,         ///< role or intent not one of the enumerators
+  kPickNotInSkill,  ///< a pick asked of a reaching skill (SkillConfig::grasp off)
+  kViaInPast,       ///< the requested via time is not after the update's anchor
+  kViaOutsideSpan,  ///< the via time maps outside the T-KMP span
+  kMkmpFailed,      ///< the M-KMP could not give a base pose
+  kUnreachable,     ///< no base pose clears the obstacles with the target in reach (PlannedGoal::placement says why)
+  kUpdateFailed,    ///< the T-KMP update failed (status in the event); the previous reference stays
   /// the target lies outside the skill's workspace (skill_workspace(SkillConfig::obstacles), skill_config.hpp);
   /// checked right after kNonFinite (appended last: the other values keep their numbers)
   kOutsideWorkspace,
@@ -119,27 +119,27 @@ enum class GoalRefusal : std::uint8_t {
 
 /// The situation a target arrives in.
 struct GoalContext {
-  hal::TimeUs now = 0;             ///< [us] this tick
-  double tau_now = 0.0;            ///< [s] reference time of this tick (observation times map from here)
-  double tau_anchor = 0.0;         ///< [s] reference time at which an update takes over (the next tick's)
-  double time_rate = 1.0;          ///< [-] d tau / d t
-  Vec3 ee_position = Vec3::Zero(); ///< [m] W, measured EE
+  hal::TimeUs now = 0;                  ///< [us] this tick
+  double tau_now = 0.0;                 ///< [s] reference time of this tick (observation times map from here)
+  double tau_anchor = 0.0;              ///< [s] reference time at which an update takes over (the next tick's)
+  double time_rate = 1.0;               ///< [-] d tau / d t
+  Vec3 ee_position = Vec3::Zero();      ///< [m] W, measured EE
   BaseVec base_pose = BaseVec::Zero();  ///< [m, m, rad] W, measured base
-  bool holding = false;            ///< the gripper holds the object
-  bool placed = false;             ///< the skill has placed the object (its pick-and-place is done)
+  bool holding = false;                 ///< the gripper holds the object
+  bool placed = false;                  ///< the skill has placed the object (its pick-and-place is done)
 };
 
 /// A planned goal.
 struct PlannedGoal {
-  bool changed = false;        ///< false: the reference already encodes this target, no update needed
-  bool pick = false;           ///< object goal that closes the gripper
-  kmp::Goal goal{};            ///< for ReferencePort::update (base pose given)
+  bool changed = false;          ///< false: the reference already encodes this target, no update needed
+  bool pick = false;             ///< object goal that closes the gripper
+  kmp::Goal goal{};              ///< for ReferencePort::update (base pose given)
   Vec3 velocity = Vec3::Zero();  ///< [m/s] W, run-time EE velocity requested at the via-point (pick only)
-  bool outside_demos = false;  ///< the M-KMP input lies outside its reference bounding box (prior used)
-  double novelty = 0.0;        ///< [0, 1] the target's distance from the demonstrations (normalised eq. 4 variance)
-  BaseVec base_preference = BaseVec::Zero();  ///< the M-KMP pose [m, m, rad] before placement
+  bool outside_demos = false;    ///< the M-KMP input lies outside its reference bounding box (prior used)
+  double novelty = 0.0;          ///< [0, 1] the target's distance from the demonstrations (normalised eq. 4 variance)
+  BaseVec base_preference = BaseVec::Zero();                         ///< the M-KMP pose [m, m, rad] before placement
   world::PlacementReason placement = world::PlacementReason::kNone;  ///< why the target is unreachable
-  double base_moved = 0.0;     ///< [m] placement's metric distance from the M-KMP pose
+  double base_moved = 0.0;  ///< [m] placement's metric distance from the M-KMP pose
 };
 
 /// Plans the goal for `obs` (see the file comment). `encoded` is the point the reference already encodes for the

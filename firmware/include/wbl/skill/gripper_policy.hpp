@@ -14,7 +14,7 @@
 namespace wbl::skill {
 
 struct GripperTick {
-  bool closed = false;     ///< command this tick: 1 = close
+  bool closed = false;        ///< command this tick: 1 = close
   bool grasped_now = false;   ///< closed at this tick
   bool released_now = false;  ///< opened at the place point at this tick
 };
@@ -40,11 +40,11 @@ class GripperPolicy {
   bool pick_active_ = false;
   Vec3 pick_target_ = Vec3::Zero();
   double pick_tau_ = 0.0;
-  double min_pick_distance_ = 1e300;   ///< [m] smallest EE-target distance since the goal was set
+  double min_pick_distance_ = 1e300;  ///< [m] smallest EE-target distance since the goal was set
   Vec3 place_ = Vec3::Zero();
   bool holding_ = false;
   bool placed_ = false;
-  Vec3 grasp_offset_ = Vec3::Zero();  ///< [m] object reference point - EE at the grasp
+  Vec3 grasp_offset_ = Vec3::Zero();   ///< [m] object reference point - EE at the grasp
   double min_place_distance_ = 1e300;  ///< [m] smallest object-place distance since the grasp
 };
 

@@ -33,7 +33,7 @@ struct ReferenceClockLimits {
 
 /// What one clock update saw (diagnostics).
 struct ClockTick {
-  double rate_cap = 0.0;  ///< [-] the rate the limits allow this tick
+  double rate_cap = 0.0;       ///< [-] the rate the limits allow this tick
   bool speed_limited = false;  ///< a speed cap is below r_nominal
   bool lag_limited = false;    ///< the robot lags the reference by more than lag_tolerance
   bool holding = false;        ///< braking for (or resting at) a hold point
@@ -54,8 +54,8 @@ class ReferenceClock {
   /// look_ahead (`ahead`), the look-ahead actually used [s] (shorter at the span end; 0 = no ahead sample) and
   /// the measured EE [m, W]. The new rate applies from the next advance of tau.
   /// `to_hold` [s of tau]: the reference time left to a hold point (infinity: none).
-  ClockTick update(const ReferenceSample& now, const ReferenceSample& ahead, double ahead_span,
-                   const Vec3& ee_measured, double dt, double to_hold = kNoHold) noexcept;
+  ClockTick update(const ReferenceSample& now, const ReferenceSample& ahead, double ahead_span, const Vec3& ee_measured,
+                   double dt, double to_hold = kNoHold) noexcept;
   static constexpr double kNoHold = 1e300;
 
  private:

@@ -43,36 +43,36 @@ namespace wbl::skill {
 
 /// What the skill reads in one tick.
 struct SkillInput {
-  hal::TimeUs now = 0;                 ///< [us] this tick (same clock as the observations)
-  std::uint32_t missed_periods = 0;    ///< control periods skipped right before this tick (robot loop overruns)
+  hal::TimeUs now = 0;               ///< [us] this tick (same clock as the observations)
+  std::uint32_t missed_periods = 0;  ///< control periods skipped right before this tick (robot loop overruns)
   hal::BaseState base{};
   hal::ArmState arm{};
-  bool have_target = false;            ///< `target` holds a new observation (TargetInput::read returned kOk)
+  bool have_target = false;  ///< `target` holds a new observation (TargetInput::read returned kOk)
   hal::TargetObservation target{};
 };
 
 /// One Algorithm-1 decision: a target that became a goal (applied or queued), or was refused.
 struct GoalEvent {
-  hal::TimeUs now = 0;             ///< [us] tick at which the target was taken
-  double tau_anchor = 0.0;         ///< [s] reference time at which the update takes over
-  std::uint32_t sequence = 0;      ///< observation sequence number
+  hal::TimeUs now = 0;         ///< [us] tick at which the target was taken
+  double tau_anchor = 0.0;     ///< [s] reference time at which the update takes over
+  std::uint32_t sequence = 0;  ///< observation sequence number
   hal::TargetRole role = hal::TargetRole::kObject;
   int goal_id = 0;
-  Vec3 target = Vec3::Zero();      ///< [m] W
+  Vec3 target = Vec3::Zero();  ///< [m] W
   bool pick = false;
-  bool changed = true;             ///< false: the reference already encodes the target, no update was made
-  double tau_via = 0.0;            ///< [s] reference time of the via-point
-  Vec3 velocity = Vec3::Zero();    ///< [m/s] W run-time EE velocity asked at the via-point (pick)
-  BaseVec base_pose = BaseVec::Zero();  ///< the via-point's base pose [m, m, rad] W (placed)
+  bool changed = true;                        ///< false: the reference already encodes the target, no update was made
+  double tau_via = 0.0;                       ///< [s] reference time of the via-point
+  Vec3 velocity = Vec3::Zero();               ///< [m/s] W run-time EE velocity asked at the via-point (pick)
+  BaseVec base_pose = BaseVec::Zero();        ///< the via-point's base pose [m, m, rad] W (placed)
   BaseVec base_preference = BaseVec::Zero();  ///< the M-KMP pose before placement [m, m, rad] W
-  double base_moved = 0.0;         ///< [m] placement's distance from the M-KMP pose (metric of base_placement.hpp)
-  double novelty = 0.0;            ///< [0, 1] distance of the target from the demonstrations (normalised eq. 4)
+  double base_moved = 0.0;  ///< [m] placement's distance from the M-KMP pose (metric of base_placement.hpp)
+  double novelty = 0.0;     ///< [0, 1] distance of the target from the demonstrations (normalised eq. 4)
   world::PlacementReason placement = world::PlacementReason::kNone;  ///< kUnreachable: why
   bool outside_demos = false;
-  Status status = Status::kOk;     ///< kOk = applied (inline) or queued (asynchronous port)
+  Status status = Status::kOk;  ///< kOk = applied (inline) or queued (asynchronous port)
   GoalRefusal refusal = GoalRefusal::kNone;
-  double jump_position = 0.0;      ///< [m] |x_d(tau_anchor) new - old| (synchronous ports), continuity check
-  double jump_velocity = 0.0;      ///< [m/s] run-time EE velocity jump at tau_anchor
+  double jump_position = 0.0;  ///< [m] |x_d(tau_anchor) new - old| (synchronous ports), continuity check
+  double jump_velocity = 0.0;  ///< [m/s] run-time EE velocity jump at tau_anchor
 };
 
 /// Named faults of one tick (the controller's own are in SkillOutput::control.faults).
@@ -89,19 +89,19 @@ struct SkillFaults {
 
 /// Everything one tick produces. Always holds commands that are safe to send.
 struct SkillOutput {
-  hal::BaseCommand base{};           ///< body twist, or stop
-  hal::ArmCommand arm{};             ///< q*, dq*, tau (eq. 8), hold, gripper
-  ReferenceSample reference{};       ///< tracked this tick: x_d [m], xd_d [m/s] in RUN time, q_b,d; t = tau
-  double tau = 0.0;                  ///< [s] reference time of this tick
-  double time_rate = 0.0;            ///< [-] d tau / d t this tick
+  hal::BaseCommand base{};      ///< body twist, or stop
+  hal::ArmCommand arm{};        ///< q*, dq*, tau (eq. 8), hold, gripper
+  ReferenceSample reference{};  ///< tracked this tick: x_d [m], xd_d [m/s] in RUN time, q_b,d; t = tau
+  double tau = 0.0;             ///< [s] reference time of this tick
+  double time_rate = 0.0;       ///< [-] d tau / d t this tick
   control::ControllerOutput control{};
   SkillFaults faults{};
   Status status = Status::kNotInitialized;  ///< control()'s return value
-  bool reference_switched = false;   ///< an asynchronous port adopted an update at this tick
-  bool grasped_now = false;          ///< the gripper closed at a pick target this tick
-  bool released_now = false;         ///< the gripper opened at the place point this tick
-  bool holding = false;              ///< the gripper holds the object (after this tick)
-  bool goal_event = false;           ///< update() took a target this tick: `event` describes it
+  bool reference_switched = false;          ///< an asynchronous port adopted an update at this tick
+  bool grasped_now = false;                 ///< the gripper closed at a pick target this tick
+  bool released_now = false;                ///< the gripper opened at the place point this tick
+  bool holding = false;                     ///< the gripper holds the object (after this tick)
+  bool goal_event = false;                  ///< update() took a target this tick: `event` describes it
   GoalEvent event{};
 };
 
@@ -116,9 +116,9 @@ struct SkillCounters {
   std::uint64_t eigen_assert_ticks = 0;
   std::uint64_t reference_errors = 0;
   std::uint64_t past_span_ticks = 0;
-  std::uint64_t targets = 0;            ///< observations taken
-  std::uint64_t updates = 0;            ///< T-KMP updates applied (or queued)
-  std::uint64_t refused = 0;            ///< targets refused or updates failed
+  std::uint64_t targets = 0;  ///< observations taken
+  std::uint64_t updates = 0;  ///< T-KMP updates applied (or queued)
+  std::uint64_t refused = 0;  ///< targets refused or updates failed
   std::uint64_t hqp_iteration_sum = 0;
   int max_hqp_iterations = 0;
   std::uint64_t clock_speed_limited_ticks = 0;  ///< the reference clock ran below time_rate for a speed cap
@@ -144,7 +144,7 @@ enum class InitStage : std::uint8_t { kNone = 0, kConfig, kTkmp, kMkmp, kReferen
 struct InitError {
   InitStage stage = InitStage::kNone;
   Status status = Status::kOk;
-  SkillError config{};  ///< kConfig: the field at fault
+  SkillError config{};                          ///< kConfig: the field at fault
   control::ControllerConfigError controller{};  ///< kController: the controller configuration's field at fault
 };
 
@@ -157,8 +157,8 @@ class Skill {
   /// Validates `config`, builds both KMPs from the model (O(n^3): before the loop) with the configured kernel
   /// lengths, configures the controller. The skill keeps references to `tkmp` and `mkmp` (application storage).
   /// On failure the skill is not ready and *err names the stage (and the field, for the configuration).
-  [[nodiscard]] Status init(const SkillConfig& config, const model::ModelImage& model, kmp::Tkmp& tkmp,
-                            kmp::Mkmp& mkmp, InitError* err = nullptr) noexcept;
+  [[nodiscard]] Status init(const SkillConfig& config, const model::ModelImage& model, kmp::Tkmp& tkmp, kmp::Mkmp& mkmp,
+                            InitError* err = nullptr) noexcept;
   /// Computes the reactive update on `port` (e.g. a worker thread) instead of inline. Call before start().
   void use_reference_port(ReferencePort& port) noexcept { port_ = &port; }
 
@@ -219,7 +219,7 @@ class Skill {
   Vec3 encoded_object_ = Vec3::Zero();
   double encoded_object_tau_ = 0.0;  ///< [s] reference time at which the reference passes encoded_object_
   Vec3 encoded_place_ = Vec3::Zero();
-  double encoded_place_tau_ = 0.0;   ///< [s] reference time of the place via-point
+  double encoded_place_tau_ = 0.0;  ///< [s] reference time of the place via-point
   /// [s] a re-timed pick moved the place: its via-point goes to this reference time on the next tick without a
   /// target (one T-KMP update per tick); < 0 = none pending
   double pending_place_tau_ = -1.0;

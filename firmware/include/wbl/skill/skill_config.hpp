@@ -45,7 +45,7 @@ struct SkillConfig {
   double mkmp_length_scale = 0.5;  ///< [m]
 
   // ---- Whole-body control (HQP, paper §2.3) ----------------------------------------------------------------------
-  bool base_tracking = true;    ///< level 2 tracks the learned base pose (false: the paper's "without" ablation)
+  bool base_tracking = true;  ///< level 2 tracks the learned base pose (false: the paper's "without" ablation)
   /// [-] level-2 weight of the base-pose rows (paper: H_b = 1). With 1:1 the base yaw settles half-way between the
   /// learned yaw and what keeps the arm at its ready posture (eq. 6 trades one against the other), and at the pick
   /// the base corners into the table; 10:1 keeps the demonstrated base motion.
@@ -76,14 +76,14 @@ struct FieldSpec {
   const char* key;   ///< name in skill files, scenario overrides and summaries (e.g. "time_rate")
   const char* unit;  ///< "m", "s", "-", "on|off"
   FieldType type;
-  double min;        ///< inclusive range of a kReal
+  double min;  ///< inclusive range of a kReal
   double max;
   const char* help;  ///< one line for `wbl skill` and the docs
 };
 
 /// Calls v(spec, value&) for every field of `c` in file order (bool& for kFlag, double& for kReal, ArmVec& for
-/// kJoints), then v.obstacles(c.obstacles) for the obstacle map. The order is the skill file layout (version kSkillFormatVersion):
-/// appending, removing or reordering a field requires a new format version.
+/// kJoints), then v.obstacles(c.obstacles) for the obstacle map. The order is the skill file layout (version
+/// kSkillFormatVersion): appending, removing or reordering a field requires a new format version.
 template <typename Config, typename Visitor>
 constexpr void visit_skill_fields(Config& c, Visitor&& v) {
   using T = FieldType;
@@ -108,8 +108,7 @@ constexpr void visit_skill_fields(Config& c, Visitor&& v) {
     c.tkmp_length_scale);
   v(FieldSpec{"mkmp_length_scale", "m", T::kReal, 0.0, 10.0, "M-KMP kernel length (0 = the model's)"},
     c.mkmp_length_scale);
-  v(FieldSpec{"base_tracking", "on|off", T::kFlag, 0, 1, "HQP level 2 tracks the learned base pose"},
-    c.base_tracking);
+  v(FieldSpec{"base_tracking", "on|off", T::kFlag, 0, 1, "HQP level 2 tracks the learned base pose"}, c.base_tracking);
   v(FieldSpec{"base_weight", "-", T::kReal, 1e-3, 1e3, "HQP level-2 weight of the base-pose rows"}, c.base_weight);
   v(FieldSpec{"posture_weight", "-", T::kReal, 1e-3, 1e3, "HQP level-2 weight of the arm-posture rows"},
     c.posture_weight);
@@ -124,8 +123,7 @@ constexpr void visit_skill_fields(Config& c, Visitor&& v) {
   v(FieldSpec{"mount_z", "m", T::kReal, 0.0, 2.0, "arm base in the base frame, z"}, c.mount.z);
   v(FieldSpec{"footprint_length", "m", T::kReal, 0.1, 3.0, "base footprint along x_B"}, c.footprint.length);
   v(FieldSpec{"footprint_width", "m", T::kReal, 0.1, 3.0, "base footprint along y_B"}, c.footprint.width);
-  v(FieldSpec{"base_clearance", "m", T::kReal, 0.0, 1.0, "placed base footprint to every obstacle"},
-    c.base_clearance);
+  v(FieldSpec{"base_clearance", "m", T::kReal, 0.0, 1.0, "placed base footprint to every obstacle"}, c.base_clearance);
   v.obstacles(c.obstacles);
 }
 

@@ -42,10 +42,10 @@ inline constexpr double kGeometryTolerance = 1e-9;
 
 /// The accepted reach shell. Validated once (validate()).
 struct ArmReach {
-  double wrist_max = 0.70;        ///< [m] r <= wrist_max, in (wrist_min, kWristReachBound]
-  double wrist_min = 0.20;        ///< [m] r >= wrist_min, > 0
-  double horizontal_min = 0.25;   ///< [m] L from the shoulder's vertical axis, >= kWristOffset
-  double drop_max = 0.40;         ///< [m] L at most this far below the shoulder, in [0, kWristReachBound]
+  double wrist_max = 0.70;           ///< [m] r <= wrist_max, in (wrist_min, kWristReachBound]
+  double wrist_min = 0.20;           ///< [m] r >= wrist_min, > 0
+  double horizontal_min = 0.25;      ///< [m] L from the shoulder's vertical axis, >= kWristOffset
+  double drop_max = 0.40;            ///< [m] L at most this far below the shoulder, in [0, kWristReachBound]
   double cone = 1.5707963267948966;  ///< [rad] |bearing of the target in R| <= cone, in (0, pi]
 };
 
@@ -55,20 +55,20 @@ struct ArmReach {
 /// Why a target is outside the shell from a given base pose.
 enum class ReachVerdict : std::uint8_t {
   kInside = 0,
-  kTooFar,       ///< r > wrist_max
-  kTooNear,      ///< r < wrist_min, or L closer than horizontal_min to the shoulder's vertical axis
-  kTooLow,       ///< L more than drop_max below the shoulder
-  kNotInFront,   ///< bearing outside the cone
+  kTooFar,      ///< r > wrist_max
+  kTooNear,     ///< r < wrist_min, or L closer than horizontal_min to the shoulder's vertical axis
+  kTooLow,      ///< L more than drop_max below the shoulder
+  kNotInFront,  ///< bearing outside the cone
 };
 
 /// The reach quantities of one (base pose, target) pair, all in W unless stated.
 struct ReachGeometry {
-  Vec3 shoulder = Vec3::Zero();     ///< [m] S
-  Vec3 link7 = Vec3::Zero();        ///< [m] L, link7's origin for the target at the fixed hand orientation
-  double rise = 0.0;                ///< [m] L_z - S_z (independent of the base pose)
-  double horizontal = 0.0;          ///< [m] horizontal |L - S|
-  double wrist_distance = 0.0;      ///< [m] r = |S - C| (see the file comment)
-  double bearing = 0.0;             ///< [rad] direction of L from S in R, in [-pi, pi] (0 = straight ahead)
+  Vec3 shoulder = Vec3::Zero();  ///< [m] S
+  Vec3 link7 = Vec3::Zero();     ///< [m] L, link7's origin for the target at the fixed hand orientation
+  double rise = 0.0;             ///< [m] L_z - S_z (independent of the base pose)
+  double horizontal = 0.0;       ///< [m] horizontal |L - S|
+  double wrist_distance = 0.0;   ///< [m] r = |S - C| (see the file comment)
+  double bearing = 0.0;          ///< [rad] direction of L from S in R, in [-pi, pi] (0 = straight ahead)
 };
 
 /// @param hand_axis unit z axis of the hand TCP in W (pointing down for the project's ee_rotation)

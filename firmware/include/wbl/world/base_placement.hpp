@@ -75,13 +75,13 @@ struct BasePlacementConfig {
   /// to within 1e-3 rad, which makes the reach region the same annulus for every base yaw.
   Mat3 hand_rotation = ready_hand_rotation();
   ArmReach reach{};
-  double clearance = 0.10;         ///< [m] footprint to every obstacle, in [0, 2]
-  double target_clearance = 0.02;  ///< [m] target (hand TCP) to every obstacle surface, in [0, 1]
-  double self_clearance = 0.02;    ///< [m] target horizontally outside the robot's own footprint, in [0, 1]
-  double yaw_weight = 0.5;         ///< [m/rad] metric weight of yaw against position, in (0, 100]
+  double clearance = 0.10;                 ///< [m] footprint to every obstacle, in [0, 2]
+  double target_clearance = 0.02;          ///< [m] target (hand TCP) to every obstacle surface, in [0, 1]
+  double self_clearance = 0.02;            ///< [m] target horizontally outside the robot's own footprint, in [0, 1]
+  double yaw_weight = 0.5;                 ///< [m/rad] metric weight of yaw against position, in (0, 100]
   double yaw_step = 0.017453292519943295;  ///< [rad] yaw grid spacing (1 deg), in [1e-4, pi/4]
-  int max_yaw_steps = 180;         ///< grid yaws tried on each side of the preference, in [1, 100000]
-  int refine_steps = 8;            ///< halvings of the yaw step around the best grid yaw, in [0, 40]
+  int max_yaw_steps = 180;                 ///< grid yaws tried on each side of the preference, in [1, 100000]
+  int refine_steps = 8;                    ///< halvings of the yaw step around the best grid yaw, in [0, 40]
 
   /// The hand TCP orientation at the libfranka ready pose with base yaw 0 (pointing down).
   [[nodiscard]] static Mat3 ready_hand_rotation() noexcept;
@@ -92,18 +92,17 @@ struct PlacementResult {
   /// or the tested pose (feasible)
   BaseVec pose = BaseVec::Zero();
   PlacementReason reason = PlacementReason::kNone;
-  int obstacle = -1;          ///< map index behind kTargetInObstacle / kTargetBelowTableTop / kFootprintCollision
-  double distance = 0.0;      ///< [m] metric distance of `pose` from the preference (place)
-  double clearance = 0.0;     ///< [m] smallest footprint distance to an obstacle at `pose` (1e300: empty map)
-  ReachGeometry reach{};      ///< reach quantities at `pose`
-  int planar_solves = 0;      ///< fixed-yaw subproblems solved (place)
+  int obstacle = -1;       ///< map index behind kTargetInObstacle / kTargetBelowTableTop / kFootprintCollision
+  double distance = 0.0;   ///< [m] metric distance of `pose` from the preference (place)
+  double clearance = 0.0;  ///< [m] smallest footprint distance to an obstacle at `pose` (1e300: empty map)
+  ReachGeometry reach{};   ///< reach quantities at `pose`
+  int planar_solves = 0;   ///< fixed-yaw subproblems solved (place)
 };
 
 /// Placement of the base for one target at a time. Holds its configuration and scratch (about 50 kB): give it
 /// static storage on small targets. Not thread-safe.
 class BasePlacement {
  public:
-
   /// kInvalidConfig (previous configuration kept) unless footprint, mount and reach validate, hand_rotation is a
   /// rotation with its z axis down, and every number is in its range.
   [[nodiscard]] Status configure(const BasePlacementConfig& config) noexcept;

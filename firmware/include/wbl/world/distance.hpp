@@ -26,10 +26,10 @@ using Vec2 = Eigen::Matrix<double, 2, 1>;
 /// Base footprint (rectangle at the base pose) against an obstacle's footprint (its x-y rectangle; obstacles are
 /// prisms standing on the floor, and the base is lower than any of them). Frame W.
 struct FootprintDistance {
-  double distance = 0.0;          ///< [m] signed, see the file comment
-  Vec2 on_robot = Vec2::Zero();   ///< [m] W: closest (or deepest) point of the footprint
+  double distance = 0.0;            ///< [m] signed, see the file comment
+  Vec2 on_robot = Vec2::Zero();     ///< [m] W: closest (or deepest) point of the footprint
   Vec2 on_obstacle = Vec2::Zero();  ///< [m] W: closest point of the obstacle's boundary
-  Vec2 normal = Vec2::UnitX();    ///< [-] W, unit, from the obstacle to the robot
+  Vec2 normal = Vec2::UnitX();      ///< [-] W, unit, from the obstacle to the robot
   /// d distance / d (x [m], y [m], yaw [rad]) of the base pose: [normal; normal . (z x (on_robot - base))].
   BaseVec gradient = BaseVec::Zero();
 };

@@ -3,9 +3,12 @@
 /// Small fixed-capacity Householder QR: R on and above the diagonal of `m`, the reflector vectors in `u` (full length,
 /// zero-padded), one tau per reflector. Hand-written because Eigen's rank-revealing decompositions reference malloc;
 /// the sizes here are at most 10 x 16, so plain loops are as fast as anything blocked.
-#include <Eigen/Core>
 #include <array>
 #include <cmath>
+
+#include <Eigen/Core>
+
+#include "wbl/index.hpp"
 
 namespace wbl::hqp::detail {
 
@@ -30,12 +33,12 @@ struct HouseholderQr {
     for (int i = k + 1; i < rows; ++i) sq += m.coeff(i, k) * m.coeff(i, k);
     const double alpha = m.coeff(k, k);
     if (sq == 0.0) {  // already triangular in this column: identity reflector
-      tau[static_cast<std::size_t>(k)] = 0.0;
+      tau[to_index(k)] = 0.0;
       return std::fabs(alpha);
     }
     const double norm = std::sqrt(alpha * alpha + sq);
     const double beta = alpha >= 0.0 ? -norm : norm;
-    tau[static_cast<std::size_t>(k)] = (beta - alpha) / beta;
+    tau[to_index(k)] = (beta - alpha) / beta;
     const double inv = 1.0 / (alpha - beta);
     auto uk = u.col(k);
     uk.setZero();
@@ -59,10 +62,10 @@ struct HouseholderQr {
     rank = 0;
     std::array<double, MaxC> norms{};
     for (int j = 0; j < c; ++j) {
-      perm[static_cast<std::size_t>(j)] = j;
+      perm[to_index(j)] = j;
       double s = 0.0;
       for (int i = 0; i < r; ++i) s += m.coeff(i, j) * m.coeff(i, j);
-      norms[static_cast<std::size_t>(j)] = s;
+      norms[to_index(j)] = s;
     }
     double first = 0.0;
     const int kmax = r < c ? r : c;
@@ -73,7 +76,7 @@ struct HouseholderQr {
         // Recomputed norms (not downdated): exact and cheap at these sizes.
         double s = 0.0;
         for (int i = k; i < r; ++i) s += m.coeff(i, j) * m.coeff(i, j);
-        norms[static_cast<std::size_t>(j)] = s;
+        norms[to_index(j)] = s;
         if (s > bn) {
           bn = s;
           best = j;
@@ -88,9 +91,9 @@ struct HouseholderQr {
           m.coeffRef(i, k) = m.coeff(i, best);
           m.coeffRef(i, best) = t;
         }
-        const int tp = perm[static_cast<std::size_t>(k)];
-        perm[static_cast<std::size_t>(k)] = perm[static_cast<std::size_t>(best)];
-        perm[static_cast<std::size_t>(best)] = tp;
+        const int tp = perm[to_index(k)];
+        perm[to_index(k)] = perm[to_index(best)];
+        perm[to_index(best)] = tp;
       }
       make_reflector(k);
       for (int j = k + 1; j < c; ++j) reflect_column(k, j);
@@ -116,7 +119,7 @@ struct HouseholderQr {
       double s = 0.0;
       for (int i = rank; i < r; ++i) s += m.coeff(i, rank) * m.coeff(i, rank);
       if (n0 == 0.0 || s <= rel_tol * rel_tol * n0) continue;  // dependent: rejected
-      perm[static_cast<std::size_t>(rank)] = j;
+      perm[to_index(rank)] = j;
       make_reflector(rank);
       ++rank;
     }
@@ -138,7 +141,7 @@ struct HouseholderQr {
   /// v <- H_k v with the k-th stored reflector H_k = I - tau_k u_k u_k'.
   template <typename V>
   void reflect(int k, V& v) const noexcept {
-    const double t = tau[static_cast<std::size_t>(k)];
+    const double t = tau[to_index(k)];
     if (t == 0.0) return;
     static_assert(V::RowsAtCompileTime == MaxR, "reflect() works on full-length (MaxR) vectors");
     const auto uk = u.col(k);

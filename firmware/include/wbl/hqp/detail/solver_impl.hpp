@@ -22,6 +22,7 @@
 #include <cmath>
 #include <utility>
 
+#include "wbl/index.hpp"
 #include "wbl/linalg/cholesky.hpp"
 
 namespace wbl::hqp {
@@ -40,27 +41,27 @@ template <typename M>
 /// Holds `var` at its bound `side` (-1 lower, +1 upper): x_var on the bound, var appended to the working set.
 template <typename State>
 inline void add_to_w(State& s, int var, std::int8_t side) noexcept {
-  const auto uv = static_cast<std::size_t>(var);
+  const auto uv = to_index(var);
   s.x.coeffRef(var) = side > 0 ? s.hi.coeff(var) : s.lo.coeff(var);
   s.bound_side[uv] = side;
   s.in_working_set[uv] = true;
-  s.working_set[static_cast<std::size_t>(s.working_size++)] = var;
+  s.working_set[to_index(s.working_size++)] = var;
 }
 
 template <typename State>
 inline void remove_from_w(State& s, int var) noexcept {
   int k = 0;
   for (int j = 0; j < s.working_size; ++j) {
-    const int v = s.working_set[static_cast<std::size_t>(j)];
+    const int v = s.working_set[to_index(j)];
     if (v != var) {
-      s.working_set[static_cast<std::size_t>(k++)] = v;
+      s.working_set[to_index(k++)] = v;
     } else if (j < s.vtv_factor_rows) {
       s.vtv_factor_rows = j;  // the range-space factor's rows before the removed one stay valid
     }
   }
   s.working_size = k;
-  s.in_working_set[static_cast<std::size_t>(var)] = false;
-  s.bound_side[static_cast<std::size_t>(var)] = 0;
+  s.in_working_set[to_index(var)] = false;
+  s.bound_side[to_index(var)] = 0;
 }
 
 // Cholesky on the solver's fixed-size Eigen buffers: views of wbl::linalg's routines (column-major data() and the
@@ -80,7 +81,7 @@ template <typename G>
   const double floor = rel * dm;
   if (!(dm > 0.0)) return false;
   return linalg::cholesky_lower<linalg::SumOrder::kSequential>(g.data(), n, leading_dimension<G>(),
-                                                              linalg::PivotFloor{floor, 0.0});
+                                                               linalg::PivotFloor{floor, 0.0});
 }
 
 /// c <- L^-1 c in place (forward substitution with the lower factor in g).
@@ -118,7 +119,7 @@ inline void project_task(State& s, const Eigen::Matrix<double, M, State::kN>* a)
   constexpr int kN = State::kN;
   if (s.basis_is_selection) {
     for (int j = 0; j < s.basis_dim; ++j) {
-      const int var = s.selected_var[static_cast<std::size_t>(j)];
+      const int var = s.selected_var[to_index(j)];
       auto col = s.task_in_basis.col(j).template head<M>();
       if (a != nullptr) {
         col = a->col(var);
@@ -127,7 +128,8 @@ inline void project_task(State& s, const Eigen::Matrix<double, M, State::kN>* a)
         col.coeffRef(var) = 1.0;
       }
     }
-    for (int j = s.basis_dim; j < kN; ++j) s.task_in_basis.col(j).setZero();  // the fixed-size products below rely on it
+    for (int j = s.basis_dim; j < kN; ++j)
+      s.task_in_basis.col(j).setZero();  // the fixed-size products below rely on it
     return;
   }
   for (int j = 0; j < s.basis_dim; ++j) {
@@ -145,7 +147,7 @@ inline void project_task(State& s, const Eigen::Matrix<double, M, State::kN>* a)
 /// resid = A x - b (a == nullptr: x - b). Fixed-size Eigen expressions: vectorised, no temporaries.
 template <int M, typename State>
 inline void update_residual(State& s, const Eigen::Matrix<double, M, State::kN>* a,
-                     const Eigen::Matrix<double, M, 1>& b) noexcept {
+                            const Eigen::Matrix<double, M, 1>& b) noexcept {
   if (a != nullptr) {
     Eigen::Matrix<double, M, 1> acc = a->col(0) * s.x.coeff(0) - b;  // column axpys in registers: no GEMV call
     for (int k = 1; k < State::kN; ++k) acc += a->col(k) * s.x.coeff(k);
@@ -163,29 +165,28 @@ inline void build_directions(State& s) noexcept {
   if (s.basis_is_selection) {
     s.face_dim = 0;
     for (int j = 0; j < s.basis_dim; ++j)
-      if (!s.in_working_set[static_cast<std::size_t>(s.selected_var[static_cast<std::size_t>(j)])]) s.face_u_index[static_cast<std::size_t>(s.face_dim++)] = j;
+      if (!s.in_working_set[to_index(s.selected_var[to_index(j)])]) s.face_u_index[to_index(s.face_dim++)] = j;
     return;
   }
   const int w = s.working_size;
   for (int c = 0; c < w; ++c) {
-    const int var = s.working_set[static_cast<std::size_t>(c)];
+    const int var = s.working_set[to_index(c)];
     for (int i = 0; i < s.basis_dim; ++i) s.held_qr.m.coeffRef(i, c) = s.basis.coeff(var, i);
   }
   s.held_qr.factor_select(s.basis_dim, w, 1e-9);
   if (s.held_qr.rank < w) {
     std::array<int, kN> keep{};
-    for (int k = 0; k < s.held_qr.rank; ++k)
-      keep[static_cast<std::size_t>(k)] = s.working_set[static_cast<std::size_t>(s.held_qr.perm[static_cast<std::size_t>(k)])];
+    for (int k = 0; k < s.held_qr.rank; ++k) keep[to_index(k)] = s.working_set[to_index(s.held_qr.perm[to_index(k)])];
     for (int c = 0; c < w; ++c) {
-      const int var = s.working_set[static_cast<std::size_t>(c)];
+      const int var = s.working_set[to_index(c)];
       bool kept = false;
-      for (int k = 0; k < s.held_qr.rank; ++k) kept = kept || keep[static_cast<std::size_t>(k)] == var;
+      for (int k = 0; k < s.held_qr.rank; ++k) kept = kept || keep[to_index(k)] == var;
       if (!kept) {
-        s.in_working_set[static_cast<std::size_t>(var)] = false;
-        s.bound_side[static_cast<std::size_t>(var)] = 0;
+        s.in_working_set[to_index(var)] = false;
+        s.bound_side[to_index(var)] = 0;
       }
     }
-    for (int k = 0; k < s.held_qr.rank; ++k) s.working_set[static_cast<std::size_t>(k)] = keep[static_cast<std::size_t>(k)];
+    for (int k = 0; k < s.held_qr.rank; ++k) s.working_set[to_index(k)] = keep[to_index(k)];
     s.working_size = s.held_qr.rank;
   }
   const int wr = s.held_qr.rank;
@@ -207,7 +208,7 @@ inline void compute_step(State& s, double rank_tol) noexcept {
   // B = At P (M x p)
   if (s.basis_is_selection) {
     for (int j = 0; j < p; ++j) {
-      s.task_in_face.col(j).template head<M>() = s.task_in_basis.col(s.face_u_index[static_cast<std::size_t>(j)]).template head<M>();
+      s.task_in_face.col(j).template head<M>() = s.task_in_basis.col(s.face_u_index[to_index(j)]).template head<M>();
     }
   } else if (p == s.basis_dim) {  // P = I
     for (int j = 0; j < p; ++j) s.task_in_face.col(j).template head<M>() = s.task_in_basis.col(j).template head<M>();
@@ -226,7 +227,8 @@ inline void compute_step(State& s, double rank_tol) noexcept {
       for (int i = j; i < p; ++i)
         s.gram.coeffRef(i, j) = s.task_in_face.col(i).template head<M>().dot(s.task_in_face.col(j).template head<M>());
     if (cholesky(s.gram, p, kCholRel)) {
-      for (int j = 0; j < p; ++j) s.face_step.coeffRef(j) = -s.task_in_face.col(j).template head<M>().dot(s.residual.template head<M>());
+      for (int j = 0; j < p; ++j)
+        s.face_step.coeffRef(j) = -s.task_in_face.col(j).template head<M>().dot(s.residual.template head<M>());
       cholesky_solve(s.gram, p, s.face_step);
       done = true;
     }
@@ -236,7 +238,7 @@ inline void compute_step(State& s, double rank_tol) noexcept {
       auto g = s.gram.template topLeftCorner<M, M>();
       g = s.gram_unlocked.template topLeftCorner<M, M>();
       for (int c = 0; c < s.working_size; ++c) {
-        const auto held = s.task_in_basis.col(s.u_index_of[static_cast<std::size_t>(s.working_set[static_cast<std::size_t>(c)])]).template head<M>();
+        const auto held = s.task_in_basis.col(s.u_index_of[to_index(s.working_set[to_index(c)])]).template head<M>();
         g.noalias() -= held.lazyProduct(held.transpose());  // full M x M rank-1 update: vectorised, no call
       }
     } else {
@@ -250,7 +252,8 @@ inline void compute_step(State& s, double rank_tol) noexcept {
     if (cholesky(s.gram, M, kCholRel)) {
       for (int i = 0; i < M; ++i) s.task_scratch.coeffRef(i) = -s.residual.coeff(i);
       cholesky_solve(s.gram, M, s.task_scratch);
-      for (int j = 0; j < p; ++j) s.face_step.coeffRef(j) = s.task_in_face.col(j).template head<M>().dot(s.task_scratch.template head<M>());
+      for (int j = 0; j < p; ++j)
+        s.face_step.coeffRef(j) = s.task_in_face.col(j).template head<M>().dot(s.task_scratch.template head<M>());
       done = true;
     }
   }
@@ -261,7 +264,7 @@ inline void compute_step(State& s, double rank_tol) noexcept {
     s.task_qr.factor_pivoted(p, M, rank_tol);
     const int rho = s.task_qr.rank;
     if (rho == 0) return;
-    for (int j = 0; j < M; ++j) s.task_scratch.coeffRef(j) = -s.residual.coeff(s.task_qr.perm[static_cast<std::size_t>(j)]);
+    for (int j = 0; j < M; ++j) s.task_scratch.coeffRef(j) = -s.residual.coeff(s.task_qr.perm[to_index(j)]);
     if (rho == M) {
       s.task_qr.solve_rt(s.task_scratch, rho);
     } else {
@@ -277,7 +280,7 @@ inline void compute_step(State& s, double rank_tol) noexcept {
   // step = Z P s
   if (s.basis_is_selection) {
     for (int j = 0; j < p; ++j)
-      s.step.coeffRef(s.selected_var[static_cast<std::size_t>(s.face_u_index[static_cast<std::size_t>(j)])]) = s.face_step.coeff(j);
+      s.step.coeffRef(s.selected_var[to_index(s.face_u_index[to_index(j)])]) = s.face_step.coeff(j);
     return;
   }
   if (p == s.basis_dim) {  // P = I
@@ -297,10 +300,11 @@ inline void compute_step(State& s, double rank_tol) noexcept {
 template <int M, typename State>
 inline void compute_multipliers(State& s) noexcept {
   if (s.working_size == 0) return;
-  for (int j = 0; j < s.basis_dim; ++j) s.u_step.coeffRef(j) = s.task_in_basis.col(j).template head<M>().dot(s.residual.template head<M>());
+  for (int j = 0; j < s.basis_dim; ++j)
+    s.u_step.coeffRef(j) = s.task_in_basis.col(j).template head<M>().dot(s.residual.template head<M>());
   if (s.basis_is_selection) {
     for (int c = 0; c < s.working_size; ++c) {
-      const auto var = static_cast<std::size_t>(s.working_set[static_cast<std::size_t>(c)]);
+      const auto var = to_index(s.working_set[to_index(c)]);
       s.multiplier[var] = -static_cast<double>(s.bound_side[var]) * s.u_step.coeff(s.u_index_of[var]);
     }
     return;
@@ -309,7 +313,7 @@ inline void compute_multipliers(State& s) noexcept {
   s.held_qr.apply_qt(s.u_step);
   s.held_qr.solve_r(s.u_step, s.working_size);
   for (int c = 0; c < s.working_size; ++c) {
-    const auto var = static_cast<std::size_t>(s.working_set[static_cast<std::size_t>(c)]);
+    const auto var = to_index(s.working_set[to_index(c)]);
     s.multiplier[var] = -static_cast<double>(s.bound_side[var]) * s.u_step.coeff(c);
   }
 }
@@ -332,8 +336,8 @@ template <int M, typename State>
     // New rows of W (appended since the last step): V column v = L^-1 (row `var` of Z)' and the next row of the
     // Cholesky factor of V'V. A row whose part orthogonal to the earlier ones is below 1e-5 of its norm is dependent.
     for (int c = s.vtv_factor_rows; c < w; ++c) {
-      const int var = s.working_set[static_cast<std::size_t>(c)];
-      const auto uvar = static_cast<std::size_t>(var);
+      const int var = s.working_set[to_index(c)];
+      const auto uvar = to_index(var);
       if (!s.v_by_var_valid[uvar]) {
         auto v = s.v_by_var.col(var);
         if (s.basis_is_selection) {
@@ -349,7 +353,7 @@ template <int M, typename State>
       for (int k = 0; k < r; ++k) dd += s.v_by_var.coeff(k, var) * s.v_by_var.coeff(k, var);
       const double diag0 = dd;
       for (int j = 0; j < c; ++j) {
-        const int vj = s.working_set[static_cast<std::size_t>(j)];
+        const int vj = s.working_set[to_index(j)];
         double v = 0.0;
         for (int k = 0; k < r; ++k) v += s.v_by_var.coeff(k, var) * s.v_by_var.coeff(k, vj);
         for (int k = 0; k < j; ++k) v -= s.vtv_factor.coeff(c, k) * s.vtv_factor.coeff(j, k);
@@ -363,19 +367,19 @@ template <int M, typename State>
     }
     // (V'V) mu = -V'y
     for (int c = 0; c < w; ++c) {
-      const int var = s.working_set[static_cast<std::size_t>(c)];
+      const int var = s.working_set[to_index(c)];
       double t = 0.0;
       for (int k = 0; k < r; ++k) t -= s.v_by_var.coeff(k, var) * s.range_rhs.coeff(k);
       s.held_multipliers.coeffRef(c) = t;
     }
     cholesky_solve(s.vtv_factor, w, s.held_multipliers);
     for (int c = 0; c < w; ++c) {
-      const auto var = static_cast<std::size_t>(s.working_set[static_cast<std::size_t>(c)]);
+      const auto var = to_index(s.working_set[to_index(c)]);
       s.multiplier[var] = static_cast<double>(s.bound_side[var]) * s.held_multipliers.coeff(c);
     }
     // y + V mu
     for (int c = 0; c < w; ++c) {
-      const int var = s.working_set[static_cast<std::size_t>(c)];
+      const int var = s.working_set[to_index(c)];
       const double m = s.held_multipliers.coeff(c);
       for (int i = 0; i < r; ++i) s.range_rhs.coeffRef(i) += s.v_by_var.coeff(i, var) * m;
     }
@@ -384,7 +388,7 @@ template <int M, typename State>
   cholesky_backward(s.hessian_factor, r, s.u_step);  // du = L'^-1 (y + V mu); the step is -Z du
   s.step.setZero();
   if (s.basis_is_selection) {
-    for (int j = 0; j < r; ++j) s.step.coeffRef(s.selected_var[static_cast<std::size_t>(j)]) = -s.u_step.coeff(j);
+    for (int j = 0; j < r; ++j) s.step.coeffRef(s.selected_var[to_index(j)]) = -s.u_step.coeff(j);
     return true;
   }
   for (int k = 0; k < r; ++k) s.step.noalias() -= s.basis.col(k) * s.u_step.coeff(k);
@@ -407,7 +411,7 @@ inline void shrink_z(State& s, const Qr& qr, int c0, int n) noexcept {
       if (identity) {
         s.basis.col(j) = v;
       } else {
-        for (int k = 0; k < s.basis_dim; ++k) s.basis.coeffRef(s.selected_var[static_cast<std::size_t>(k)], j) = v.coeff(k);
+        for (int k = 0; k < s.basis_dim; ++k) s.basis.coeffRef(s.selected_var[to_index(k)], j) = v.coeff(k);
       }
     }
     s.basis_is_selection = false;
@@ -445,12 +449,12 @@ template <int M, typename State>
 inline void assemble_level(State& s, const Eigen::Matrix<double, M, State::kN>* a,
                            const Eigen::Matrix<double, M, 1>& b) noexcept {
   if (s.basis_is_selection)
-    for (int j = 0; j < s.basis_dim; ++j) s.u_index_of[static_cast<std::size_t>(s.selected_var[static_cast<std::size_t>(j)])] = j;
+    for (int j = 0; j < s.basis_dim; ++j) s.u_index_of[to_index(s.selected_var[to_index(j)])] = j;
   project_task<M>(s, a);
   update_residual<M>(s, a, b);
   if (s.basis_is_selection && s.basis_dim > M) {
-    s.gram_unlocked.template topLeftCorner<M, M>().noalias() =
-        s.task_in_basis.template topRows<M>().lazyProduct(s.task_in_basis.template topRows<M>().transpose());  // columns >= r are zero
+    s.gram_unlocked.template topLeftCorner<M, M>().noalias() = s.task_in_basis.template topRows<M>().lazyProduct(
+        s.task_in_basis.template topRows<M>().transpose());  // columns >= r are zero
   }
   s.range_space = s.basis_dim <= M && factor_task_gram<M>(s, s.hessian_factor);
   s.vtv_factor_rows = 0;
@@ -477,14 +481,14 @@ template <typename State>
   constexpr int kN = State::kN;
   int leaving = 0;
   for (int i = 0; i < kN; ++i) {
-    const auto ui = static_cast<std::size_t>(i);
+    const auto ui = to_index(i);
     if (s.locked[ui] || s.in_working_set[ui]) continue;
     const double v = s.x.coeff(i) + s.step.coeff(i);
     leaving += (v > s.hi.coeff(i) || v < s.lo.coeff(i)) ? 1 : 0;
   }
   if (leaving < 2) return false;
   for (int i = 0; i < kN; ++i) {
-    const auto ui = static_cast<std::size_t>(i);
+    const auto ui = to_index(i);
     if (s.locked[ui] || s.in_working_set[ui]) continue;
     const double v = s.x.coeff(i) + s.step.coeff(i);
     if (v >= s.hi.coeff(i) || v <= s.lo.coeff(i)) {
@@ -506,7 +510,7 @@ template <typename State>
   int block = -1;
   std::int8_t block_side = 0;
   for (int i = 0; i < kN; ++i) {
-    const auto ui = static_cast<std::size_t>(i);
+    const auto ui = to_index(i);
     if (s.locked[ui] || s.in_working_set[ui]) continue;
     const double di = s.step.coeff(i);
     if (di > thr) {
@@ -526,7 +530,7 @@ template <typename State>
     }
   }
   for (int i = 0; i < kN; ++i) {
-    const auto ui = static_cast<std::size_t>(i);
+    const auto ui = to_index(i);
     if (s.locked[ui] || s.in_working_set[ui]) continue;  // held variables stay exactly on their bound
     const double v = s.x.coeff(i) + alpha * s.step.coeff(i);
     s.x.coeffRef(i) = dmin(dmax(v, s.lo.coeff(i)), s.hi.coeff(i));
@@ -543,8 +547,8 @@ template <typename State>
   int worst = -1;
   double wl = release_below;
   for (int c = 0; c < s.working_size; ++c) {
-    const int var = s.working_set[static_cast<std::size_t>(c)];
-    const double l = s.multiplier[static_cast<std::size_t>(var)];
+    const int var = s.working_set[to_index(c)];
+    const double l = s.multiplier[to_index(var)];
     if (l < wl) {
       wl = l;
       worst = var;
@@ -591,16 +595,16 @@ template <typename State>
                                                      std::array<int, State::kN>& newly) noexcept {
   int nl = 0;
   for (int c = 0; c < s.working_size; ++c) {
-    const int var = s.working_set[static_cast<std::size_t>(c)];
-    if (s.multiplier[static_cast<std::size_t>(var)] > lock_above) newly[static_cast<std::size_t>(nl++)] = var;
+    const int var = s.working_set[to_index(c)];
+    if (s.multiplier[to_index(var)] > lock_above) newly[to_index(nl++)] = var;
   }
   for (int k = 0; k < nl; ++k) {
-    const int var = newly[static_cast<std::size_t>(k)];
-    const std::int8_t sd = s.bound_side[static_cast<std::size_t>(var)];
+    const int var = newly[to_index(k)];
+    const std::int8_t sd = s.bound_side[to_index(var)];
     remove_from_w(s, var);
-    s.bound_side[static_cast<std::size_t>(var)] = sd;
-    s.locked[static_cast<std::size_t>(var)] = true;
-    s.locked_at[static_cast<std::size_t>(var)] = static_cast<std::int8_t>(level);
+    s.bound_side[to_index(var)] = sd;
+    s.locked[to_index(var)] = true;
+    s.locked_at[to_index(var)] = static_cast<std::int8_t>(level);
   }
   return nl;
 }
@@ -619,15 +623,15 @@ inline void shrink_basis_for_lower_levels(State& s, const Settings& cfg, const E
     if (s.basis_is_selection) {
       int k = 0;
       for (int j = 0; j < s.basis_dim; ++j) {
-        const int var = s.selected_var[static_cast<std::size_t>(j)];
-        if (s.locked[static_cast<std::size_t>(var)]) continue;
+        const int var = s.selected_var[to_index(j)];
+        if (s.locked[to_index(var)]) continue;
         for (int i = 0; i < M; ++i) s.task_in_basis.coeffRef(i, k) = s.task_in_basis.coeff(i, j);
-        s.selected_var[static_cast<std::size_t>(k++)] = var;
+        s.selected_var[to_index(k++)] = var;
       }
       s.basis_dim = k;
     } else {
       for (int c = 0; c < nl; ++c)
-        for (int i = 0; i < s.basis_dim; ++i) s.held_qr.m.coeffRef(i, c) = s.basis.coeff(newly[static_cast<std::size_t>(c)], i);
+        for (int i = 0; i < s.basis_dim; ++i) s.held_qr.m.coeffRef(i, c) = s.basis.coeff(newly[to_index(c)], i);
       s.held_qr.factor_select(s.basis_dim, nl, 1e-9);
       shrink_z(s, s.held_qr, s.held_qr.rank, s.basis_dim - s.held_qr.rank);
       project_task<M>(s, &a);
@@ -704,10 +708,13 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
   constexpr auto kIdx = std::make_index_sequence<sizeof...(Rows)>{};
 
   bool finite = detail::all_finite(p.lo) && detail::all_finite(p.hi) && detail::all_finite(p.x_tie);
+  // clang-format 14 splits an immediately invoked template lambda (llvm-project#68913)
+  // clang-format off
   [&]<std::size_t... K>(std::index_sequence<K...>) {
     ((finite = finite && detail::all_finite(std::get<K>(p.levels).a) && detail::all_finite(std::get<K>(p.levels).b)),
      ...);
   }(kIdx);
+  // clang-format on
   out.flags = Flags{};
   if (!finite) {
     out.x.setZero();
@@ -730,7 +737,7 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
   s.basis_dim = 0;
   const bool warm = settings_.warm_start && s.warm_valid;
   for (int i = 0; i < N; ++i) {
-    const auto ui = static_cast<std::size_t>(i);
+    const auto ui = to_index(i);
     double lo = p.lo.coeff(i);
     double hi = p.hi.coeff(i);
     if (lo > hi) {  // inconsistent box: the midpoint violates both bounds least (minimax), flagged
@@ -751,7 +758,7 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
       s.x.coeffRef(i) = lo;
       continue;
     }
-    s.selected_var[static_cast<std::size_t>(s.basis_dim++)] = i;
+    s.selected_var[to_index(s.basis_dim++)] = i;
     if (warm) {
       const std::int8_t ps = s.prev_side[ui];
       if (ps != 0) {
@@ -766,6 +773,8 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
   out.flags.warm_started = warm;
 
   int free_dim = s.basis_dim;
+  // clang-format 14 splits an immediately invoked template lambda (llvm-project#68913)
+  // clang-format off
   [&]<std::size_t... K>(std::index_sequence<K...>) {
     ((s.limit_hit || s.basis_dim == 0
           ? void()
@@ -774,6 +783,7 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
                 static_cast<int>(K) + 1 < kLevels || settings_.tie_break, K == 0 && !warm)),
      ...);
   }(kIdx);
+  // clang-format on
   free_dim = s.basis_dim;
   if (settings_.tie_break && !s.limit_hit && s.basis_dim > 0) {
     detail::run_level<N>(s, settings_, static_cast<const Eigen::Matrix<double, N, N>*>(nullptr), p.x_tie, kLevels,
@@ -787,7 +797,7 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
   out.free_dim = free_dim;
   out.active_bounds = 0;
   for (int i = 0; i < N; ++i) {
-    const auto ui = static_cast<std::size_t>(i);
+    const auto ui = to_index(i);
     BoundState b = BoundState::kFree;
     if (s.fixed[ui]) {
       b = BoundState::kFixed;
@@ -797,8 +807,11 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
     out.bound[ui] = b;
     out.locked_at[ui] = s.fixed[ui] ? static_cast<std::int8_t>(-1) : s.locked_at[ui];
     out.active_bounds += b != BoundState::kFree ? 1 : 0;
-    s.prev_side[ui] = (b == BoundState::kLower || b == BoundState::kUpper) ? s.bound_side[ui] : static_cast<std::int8_t>(0);
+    s.prev_side[ui] =
+        (b == BoundState::kLower || b == BoundState::kUpper) ? s.bound_side[ui] : static_cast<std::int8_t>(0);
   }
+  // clang-format 14 splits an immediately invoked template lambda (llvm-project#68913)
+  // clang-format off
   [&]<std::size_t... K>(std::index_sequence<K...>) {
     ((out.objective[K] = detail::objective(std::get<K>(p.levels).a, std::get<K>(p.levels).b, s.x)), ...);
     ((out.flags.level_unreachable =
@@ -806,6 +819,7 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
           std::sqrt(out.objective[K]) > 1e-9 * (1.0 + std::get<K>(p.levels).b.template lpNorm<Eigen::Infinity>())),
      ...);
   }(kIdx);
+  // clang-format on
   s.prev_x = s.x;
   s.warm_valid = true;
   return Status::kOk;

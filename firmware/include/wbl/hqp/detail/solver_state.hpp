@@ -6,10 +6,11 @@
 /// left by the earlier levels is x = x_start + Z u with Z the basis (N x r). W is the working set (bounds held), Y_W
 /// the rows of Z of the held variables, P = null(Y_W) (r x p) the face's free directions. Units are the caller's:
 /// the project's x are joint velocities [rad/s | m/s], and every matrix here is dimensionless or in A's units.
-#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cstdint>
+
+#include <Eigen/Core>
 
 #include "wbl/hqp/detail/householder.hpp"
 
@@ -29,17 +30,17 @@ struct SolverState {
   using RowVec = Eigen::Matrix<double, kMaxRows, 1>;
 
   // --- Box and bound bookkeeping (per variable) ---
-  Vec x = Vec::Zero();   ///< current iterate (N, always inside the box)
-  Vec lo = Vec::Zero();  ///< lower bounds (N, after box repair)
-  Vec hi = Vec::Zero();  ///< upper bounds (N, after box repair)
+  Vec x = Vec::Zero();                      ///< current iterate (N, always inside the box)
+  Vec lo = Vec::Zero();                     ///< lower bounds (N, after box repair)
+  Vec hi = Vec::Zero();                     ///< upper bounds (N, after box repair)
   std::array<std::int8_t, N> bound_side{};  ///< -1 at lower, +1 at upper, 0 free (value, not working-set membership)
-  std::array<bool, N> in_working_set{};    ///< held at its bound in the current level's working set W
-  std::array<bool, N> locked{};            ///< no longer a degree of freedom (fixed box or locked by a level)
-  std::array<bool, N> fixed{};             ///< lo == hi (given or repaired)
-  std::array<std::int8_t, N> locked_at{};  ///< level that locked the bound, -1 if none
-  std::array<double, N> multiplier{};      ///< last multiplier of the bound (sign-corrected, >= 0 means "keep")
-  std::array<int, N> working_set{};        ///< W: the held variables, in insertion order
-  int working_size = 0;                    ///< |W|
+  std::array<bool, N> in_working_set{};     ///< held at its bound in the current level's working set W
+  std::array<bool, N> locked{};             ///< no longer a degree of freedom (fixed box or locked by a level)
+  std::array<bool, N> fixed{};              ///< lo == hi (given or repaired)
+  std::array<std::int8_t, N> locked_at{};   ///< level that locked the bound, -1 if none
+  std::array<double, N> multiplier{};       ///< last multiplier of the bound (sign-corrected, >= 0 means "keep")
+  std::array<int, N> working_set{};         ///< W: the held variables, in insertion order
+  int working_size = 0;                     ///< |W|
 
   // --- Freedom left by the earlier levels ---
   /// Orthonormal basis Z (N x r) of the freedom left by the levels solved so far. While `basis_is_selection` is
@@ -56,8 +57,8 @@ struct SolverState {
   RowVec residual = RowVec::Zero();               ///< A x - b (M), in b's units
   /// P = null(Y_W) (r x p), non-selection mode; not formed when p == r (nothing held: P = I)
   VarsByVars face_basis = VarsByVars::Zero();
-  std::array<int, N> face_u_index{};  ///< selection mode: u-indices of the free coordinates (p entries)
-  int face_dim = 0;                   ///< p, the dimension of the current face
+  std::array<int, N> face_u_index{};             ///< selection mode: u-indices of the free coordinates (p entries)
+  int face_dim = 0;                              ///< p, the dimension of the current face
   RowsByVars task_in_face = RowsByVars::Zero();  ///< B = A Z P (M x p)
   /// Normal matrix of the least-squares step, Cholesky factor in place: B'B (p x p) when p <= M, else B B' (M x M).
   /// Also scratch for the full-rank test of A Z at the level end.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "wbl/index.hpp"
 #include "wbl/kmp/detail/dense.hpp"
 
 namespace wbl::kmp {
@@ -26,9 +27,9 @@ template <typename M>
 /// Lower Cholesky of the leading m x m block of a small fixed matrix (own routine: see dense.hpp for why).
 template <int O>
 [[nodiscard]] bool small_spd(const Eigen::Matrix<double, O, O>& a, int m) noexcept {
-  std::array<double, static_cast<std::size_t>(O) * O> l{};
+  std::array<double, to_index(O) * O> l{};
   for (int j = 0; j < m; ++j)
-    for (int i = 0; i < m; ++i) l[static_cast<std::size_t>(j) * O + i] = a.coeff(i, j);
+    for (int i = 0; i < m; ++i) l[to_index(j) * O + i] = a.coeff(i, j);
   return detail::cholesky_lower(l.data(), m, O);
 }
 
@@ -159,12 +160,12 @@ Status WBL_KMP::validate_reference(const Config& config, const Reference& refere
   if (count < 1 || count > R) return Status::kSizeMismatch;
   if (!kmp_detail::all_finite(prior.offset) || !kmp_detail::all_finite(prior.gain)) return Status::kInvalidArgument;
   for (int i = 0; i < count; ++i) {
-    const auto& p = reference.points[static_cast<std::size_t>(i)];
+    const auto& p = reference.points[to_index(i)];
     if (!kmp_detail::all_finite(p.s) || !kmp_detail::all_finite(p.mu) || !kmp_detail::all_finite(p.sigma)) {
       return Status::kInvalidArgument;
     }
     if constexpr (I == 1) {
-      if (i > 0 && !(p.s.coeff(0) > reference.points[static_cast<std::size_t>(i) - 1].s.coeff(0))) {
+      if (i > 0 && !(p.s.coeff(0) > reference.points[to_index(i) - 1].s.coeff(0))) {
         return Status::kInvalidArgument;
       }
     }
@@ -195,13 +196,13 @@ void WBL_KMP::store_reference(const Config& config, const Reference& reference, 
   in_max_ = reference.points[0].s;
   detect_uniform_grid(reference);
   for (int i = 0; i < count_; ++i) {
-    const auto& p = reference.points[static_cast<std::size_t>(i)];
-    s_[static_cast<std::size_t>(i)] = p.s;
-    t_[static_cast<std::size_t>(i)] = p.s.coeff(0);
+    const auto& p = reference.points[to_index(i)];
+    s_[to_index(i)] = p.s;
+    t_[to_index(i)] = p.s.coeff(0);
     in_min_ = in_min_.cwiseMin(p.s);
     in_max_ = in_max_.cwiseMax(p.s);
     const Output y = p.mu - prior_at(p.s);
-    for (int r = 0; r < O; ++r) y_[static_cast<std::size_t>(i) * O + r] = y.coeff(r);
+    for (int r = 0; r < O; ++r) y_[to_index(i) * O + r] = y.coeff(r);
   }
 }
 
@@ -213,11 +214,11 @@ void WBL_KMP::detect_uniform_grid(const Reference& reference) noexcept {
     const int count = reference.count;
     if (count >= 3) {
       const double t0 = reference.points[0].s.coeff(0);
-      const double span = reference.points[static_cast<std::size_t>(count) - 1].s.coeff(0) - t0;
+      const double span = reference.points[to_index(count) - 1].s.coeff(0) - t0;
       grid_h_ = span / (count - 1);
       uniform_ = true;
       for (int i = 0; i < count && uniform_; ++i)
-        uniform_ = std::abs(reference.points[static_cast<std::size_t>(i)].s.coeff(0) - (t0 + i * grid_h_)) <=
+        uniform_ = std::abs(reference.points[to_index(i)].s.coeff(0) - (t0 + i * grid_h_)) <=
                    1e-12 * std::max(1.0, std::abs(span));
     }
   }
@@ -230,20 +231,19 @@ bool WBL_KMP::build_system(System& sys, double lambda, const Reference& referenc
   // Lower triangle of A = K + lambda Sigma, block by block; blocks beyond the cutoff are exact zeros.
   for (int j = 0; j < count_; ++j) {
     for (int i = j; i < count_; ++i) {
-      const Input& si = s_[static_cast<std::size_t>(i)];
-      const Input& sj = s_[static_cast<std::size_t>(j)];
+      const Input& si = s_[to_index(i)];
+      const Input& sj = s_[to_index(j)];
       const bool far = sq_dist(si, sj) > cutoff_ * cutoff_;
       OutputCov blk = far ? OutputCov::Zero() : kext(si, sj);
-      if (i == j) blk += sys.lambda * reference.points[static_cast<std::size_t>(i)].sigma;
+      if (i == j) blk += sys.lambda * reference.points[to_index(i)].sigma;
       for (int c = 0; c < O; ++c)
-        for (int r = 0; r < O; ++r)
-          a[static_cast<std::size_t>(j * O + c) * kSysDim + static_cast<std::size_t>(i * O + r)] = blk.coeff(r, c);
+        for (int r = 0; r < O; ++r) a[to_index(j * O + c) * kSysDim + to_index(i * O + r)] = blk.coeff(r, c);
     }
   }
   if (!detail::cholesky_lower(a, n_, kSysDim)) return false;
   if (solve_alpha0) {
     // alpha0 by substitution with the factor (backward stable), before the factor is inverted.
-    for (int k = 0; k < n_; ++k) alpha0_[static_cast<std::size_t>(k)] = y_[static_cast<std::size_t>(k)];
+    for (int k = 0; k < n_; ++k) alpha0_[to_index(k)] = y_[to_index(k)];
     detail::forward_subst(a, n_, kSysDim, alpha0_.data());
     detail::backward_subst_t(a, n_, kSysDim, alpha0_.data());
   }
@@ -253,8 +253,8 @@ bool WBL_KMP::build_system(System& sys, double lambda, const Reference& referenc
 
 WBL_KMP_TEMPLATE
 void WBL_KMP::load_reference_weights(int buf) noexcept {
-  double* alpha = alpha_[static_cast<std::size_t>(buf)].data();
-  for (int k = 0; k < n_; ++k) alpha[k] = alpha0_[static_cast<std::size_t>(k)];
+  double* alpha = alpha_[to_index(buf)].data();
+  for (int k = 0; k < n_; ++k) alpha[k] = alpha0_[to_index(k)];
 }
 
 // ---- queries ---------------------------------------------------------------------------------------------------
@@ -262,22 +262,22 @@ void WBL_KMP::load_reference_weights(int buf) noexcept {
 WBL_KMP_TEMPLATE
 typename WBL_KMP::Output WBL_KMP::mean_unclamped(const Input& s) const noexcept {
   std::array<double, O> acc{};
-  const double* al = alpha_[static_cast<std::size_t>(cur_)].data();
+  const double* al = alpha_[to_index(cur_)].data();
   auto add = [&acc, this](const Input& q, const Input& pt, double dt_or_unused, const double* w) {
     if constexpr (P == 0) {
       (void)dt_or_unused;
       const double d2 = sq_dist(q, pt);
       if (I > 1 && d2 > cutoff_ * cutoff_) return;
       const double g = std::exp(-d2 * inv_2l2_);
-      for (int r = 0; r < O; ++r) acc[static_cast<std::size_t>(r)] += g * w[r];
+      for (int r = 0; r < O; ++r) acc[to_index(r)] += g * w[r];
     } else {
       (void)pt;
       const KernelScalars ks = scalars(dt_or_unused);
       for (int d = 0; d < P; ++d) {
-        acc[static_cast<std::size_t>(d)] += ks.k * w[d] + ks.kb * w[P + d];
-        acc[static_cast<std::size_t>(P + d)] += ks.ka * w[d] + ks.kab * w[P + d];
+        acc[to_index(d)] += ks.k * w[d] + ks.kb * w[P + d];
+        acc[to_index(P + d)] += ks.ka * w[d] + ks.kab * w[P + d];
       }
-      for (int r = 2 * P; r < O; ++r) acc[static_cast<std::size_t>(r)] += ks.k * w[r];
+      for (int r = 2 * P; r < O; ++r) acc[to_index(r)] += ks.k * w[r];
     }
   };
   int lo = 0, hi = 0;
@@ -289,20 +289,20 @@ typename WBL_KMP::Output WBL_KMP::mean_unclamped(const Input& s) const noexcept 
       // r_{i+1} = r_i exp(-h^2/l^2). Two exps per query instead of one per point; the relative rounding grows by
       // ~eps per step (< 1e-13 over a window). g >= exp(-cutoff^2/2) at the window start, so nothing underflows.
       const double h = grid_h_;
-      const double d0 = q0 - t_[static_cast<std::size_t>(lo)];
+      const double d0 = q0 - t_[to_index(lo)];
       double g = std::exp(-d0 * d0 * inv_2l2_);
       double r = std::exp((2.0 * d0 * h - h * h) * inv_2l2_);
       const double c = std::exp(-h * h * inv_l2_);
       for (int i = lo; i < hi; ++i) {
-        const double d = q0 - t_[static_cast<std::size_t>(i)];
-        const double* w = al + static_cast<std::size_t>(i) * O;
+        const double d = q0 - t_[to_index(i)];
+        const double* w = al + to_index(i) * O;
         const double kb = d * inv_l2_ * g;
         const double kab = (inv_l2_ - d * d * inv_l2_ * inv_l2_) * g;
         for (int dd = 0; dd < P; ++dd) {
-          acc[static_cast<std::size_t>(dd)] += g * w[dd] + kb * w[P + dd];
-          acc[static_cast<std::size_t>(P + dd)] += -kb * w[dd] + kab * w[P + dd];
+          acc[to_index(dd)] += g * w[dd] + kb * w[P + dd];
+          acc[to_index(P + dd)] += -kb * w[dd] + kab * w[P + dd];
         }
-        for (int rr = 2 * P; rr < O; ++rr) acc[static_cast<std::size_t>(rr)] += g * w[rr];
+        for (int rr = 2 * P; rr < O; ++rr) acc[to_index(rr)] += g * w[rr];
         g *= r;
         r *= c;
       }
@@ -310,15 +310,15 @@ typename WBL_KMP::Output WBL_KMP::mean_unclamped(const Input& s) const noexcept 
     }
   }
   for (int i = lo; i < hi; ++i) {
-    add(s, s_[static_cast<std::size_t>(i)], q0 - t_[static_cast<std::size_t>(i)], al + static_cast<std::size_t>(i) * O);
+    add(s, s_[to_index(i)], q0 - t_[to_index(i)], al + to_index(i) * O);
   }
   for (int k = 0; k < n_active_; ++k) {
-    const int slot = active_[static_cast<std::size_t>(k)];
-    const SlotData& sl = slots_[static_cast<std::size_t>(slot)];
-    add(s, sl.s, q0 - sl.s.coeff(0), al + kSysDim + static_cast<std::size_t>(slot) * O);
+    const int slot = active_[to_index(k)];
+    const SlotData& sl = slots_[to_index(slot)];
+    add(s, sl.s, q0 - sl.s.coeff(0), al + kSysDim + to_index(slot) * O);
   }
   Output out = prior_at(s);
-  for (int r = 0; r < O; ++r) out.coeffRef(r) += acc[static_cast<std::size_t>(r)];
+  for (int r = 0; r < O; ++r) out.coeffRef(r) += acc[to_index(r)];
   return out;
 }
 
@@ -357,8 +357,8 @@ Status WBL_KMP::predict(const Input& s, Output& mean, OutputCov& cov, QueryInfo*
   vq.m = O;
   vq.first = first_row(q);
   for (int r = 0; r < O; ++r) {
-    vq.obs[static_cast<std::size_t>(r)] = static_cast<std::int8_t>(r);
-    vq.compact[static_cast<std::size_t>(r)] = static_cast<std::int8_t>(r);
+    vq.obs[to_index(r)] = static_cast<std::int8_t>(r);
+    vq.compact[to_index(r)] = static_cast<std::int8_t>(r);
   }
   const SlotData* vp = &vq;
   double* hp = h_.data();
@@ -366,31 +366,30 @@ Status WBL_KMP::predict(const Input& s, Output& mean, OutputCov& cov, QueryInfo*
   OutputCov quad;
   for (int c = 0; c < O; ++c)
     for (int r = 0; r < O; ++r)
-      quad.coeffRef(r, c) = detail::dot(h_.data() + static_cast<std::size_t>(r) * kSysDim + vq.first,
-                                        h_.data() + static_cast<std::size_t>(c) * kSysDim + vq.first,
-                                        n_ - vq.first);  // k* A^-1 k*^T
+      quad.coeffRef(r, c) =
+          detail::dot(h_.data() + to_index(r) * kSysDim + vq.first, h_.data() + to_index(c) * kSysDim + vq.first,
+                      n_ - vq.first);  // k* A^-1 k*^T
   if (n_active_ > 0) {
     // + W^T S^-1 W with W = B^T A^-1 k*^T - k_via^T = F^T H - k_via^T; S^-1 applied through its factor.
-    std::array<double, static_cast<std::size_t>(kViaRows) * O> w{};
+    std::array<double, to_index(kViaRows) * O> w{};
     int off = 0;
     for (int k = 0; k < n_active_; ++k) {
-      const int slot = active_[static_cast<std::size_t>(k)];
-      const SlotData& sl = slots_[static_cast<std::size_t>(slot)];
+      const int slot = active_[to_index(k)];
+      const SlotData& sl = slots_[to_index(slot)];
       const OutputCov kvq = kext(sl.s, q);
       const int f0 = std::max(sl.first, vq.first);
       for (int ci = 0; ci < sl.m; ++ci)
         for (int c = 0; c < O; ++c)
-          w[static_cast<std::size_t>(c) * kViaRows + off + ci] =
-              detail::dot(f_col(sys, slot, ci) + f0, h_.data() + static_cast<std::size_t>(c) * kSysDim + f0, n_ - f0) -
-              kvq.coeff(sl.obs[static_cast<std::size_t>(ci)], c);
+          w[to_index(c) * kViaRows + off + ci] =
+              detail::dot(f_col(sys, slot, ci) + f0, h_.data() + to_index(c) * kSysDim + f0, n_ - f0) -
+              kvq.coeff(sl.obs[to_index(ci)], c);
       off += sl.m;
     }
-    const double* l = sys.schur[static_cast<std::size_t>(cur_)].data();
-    for (int c = 0; c < O; ++c) detail::forward_subst(l, off, kViaRows, w.data() + static_cast<std::size_t>(c) * kViaRows);
+    const double* l = sys.schur[to_index(cur_)].data();
+    for (int c = 0; c < O; ++c) detail::forward_subst(l, off, kViaRows, w.data() + to_index(c) * kViaRows);
     for (int c = 0; c < O; ++c)
       for (int r = 0; r < O; ++r)
-        quad.coeffRef(r, c) += detail::dot(w.data() + static_cast<std::size_t>(r) * kViaRows,
-                                           w.data() + static_cast<std::size_t>(c) * kViaRows, off);
+        quad.coeffRef(r, c) += detail::dot(w.data() + to_index(r) * kViaRows, w.data() + to_index(c) * kViaRows, off);
   }
   const double scale = static_cast<double>(count_ + n_active_) / config_.hyper.lambda2;
   const OutputCov d = scale * (kext(q, q) - quad);
@@ -406,15 +405,15 @@ void WBL_KMP::mul_linv_b(const System& sys, const SlotData* const* slots, double
                          int count) const noexcept {
   for (int t = 0; t < count; ++t)
     for (int ci = 0; ci < slots[t]->m; ++ci)
-      std::fill_n(outs[t] + static_cast<std::size_t>(ci) * kSysDim + slots[t]->first, n_ - slots[t]->first, 0.0);
+      std::fill_n(outs[t] + to_index(ci) * kSysDim + slots[t]->first, n_ - slots[t]->first, 0.0);
   const double* linv = sys.linv.data();
   std::array<KernelScalars, kKmpMaxViaEditsPerUpdate> ks{};
   std::array<bool, kKmpMaxViaEditsPerUpdate> near{};
   for (int i = 0; i < count_; ++i) {
-    const Input& si = s_[static_cast<std::size_t>(i)];
+    const Input& si = s_[to_index(i)];
     bool any = false;
     for (int t = 0; t < count; ++t) {
-      const std::size_t tu = static_cast<std::size_t>(t);
+      const std::size_t tu = to_index(t);
       near[tu] = sq_dist(si, slots[t]->s) <= cutoff_ * cutoff_;
       if (near[tu]) {
         // B[i O + r, c] = kext(s_i, s_via)[r, c], d = s_i - s_via.
@@ -427,21 +426,21 @@ void WBL_KMP::mul_linv_b(const System& sys, const SlotData* const* slots, double
     for (int r = 0; r < O; ++r) {
       // Column j of L^-1 is zero above row j: only rows j..n-1 contribute.
       const int j = i * O + r;
-      const double* col = linv + static_cast<std::size_t>(j) * kSysDim + j;
+      const double* col = linv + to_index(j) * kSysDim + j;
       const int len = n_ - j;
       for (int t = 0; t < count; ++t) {
-        const std::size_t tu = static_cast<std::size_t>(t);
+        const std::size_t tu = to_index(t);
         if (!near[tu]) continue;
         const SlotData& sl = *slots[t];
         double* base = outs[t];
-        auto out_col = [base, j](int ci) { return base + static_cast<std::size_t>(ci) * kSysDim + j; };
+        auto out_col = [base, j](int ci) { return base + to_index(ci) * kSysDim + j; };
         if (P > 0 && r < 2 * P) {
           // Row p_d couples to via columns p_d (k) and v_d (dk/db); row v_d to p_d (dk/da) and v_d (d2k/dadb).
           const int d = r < P ? r : r - P;
           const double vp = r < P ? ks[tu].k : ks[tu].ka;
           const double vv = r < P ? ks[tu].kb : ks[tu].kab;
-          const std::int8_t cp = sl.compact[static_cast<std::size_t>(d)];
-          const std::int8_t cv = sl.compact[static_cast<std::size_t>(P + d)];
+          const std::int8_t cp = sl.compact[to_index(d)];
+          const std::int8_t cv = sl.compact[to_index(P + d)];
           if (cp >= 0 && cv >= 0) {
             detail::axpy2(out_col(cp), vp, out_col(cv), vv, col, len);
           } else if (cp >= 0) {
@@ -450,7 +449,7 @@ void WBL_KMP::mul_linv_b(const System& sys, const SlotData* const* slots, double
             detail::axpy(out_col(cv), vv, col, len);
           }
         } else {
-          const std::int8_t c = sl.compact[static_cast<std::size_t>(r)];
+          const std::int8_t c = sl.compact[to_index(r)];
           if (c >= 0) detail::axpy(out_col(c), ks[tu].k, col, len);
         }
       }
@@ -461,16 +460,16 @@ void WBL_KMP::mul_linv_b(const System& sys, const SlotData* const* slots, double
 WBL_KMP_TEMPLATE
 void WBL_KMP::bt_times(const SlotData& a, const double* x, int columns, double* out, int lda) const noexcept {
   for (int col = 0; col < columns; ++col)
-    for (int ci = 0; ci < a.m; ++ci) out[static_cast<std::size_t>(col) * lda + ci] = 0.0;
+    for (int ci = 0; ci < a.m; ++ci) out[to_index(col) * lda + ci] = 0.0;
   for (int i = 0; i < count_; ++i) {
-    const Input& si = s_[static_cast<std::size_t>(i)];
+    const Input& si = s_[to_index(i)];
     const double d2 = sq_dist(si, a.s);
     if (d2 > cutoff_ * cutoff_) continue;
     const KernelScalars ks =
         P == 0 ? KernelScalars{std::exp(-d2 * inv_2l2_), 0.0, 0.0, 0.0} : scalars(si.coeff(0) - a.s.coeff(0));
-    const std::size_t row0 = static_cast<std::size_t>(i) * O;
+    const std::size_t row0 = to_index(i) * O;
     for (int ci = 0; ci < a.m; ++ci) {
-      const std::int8_t c = a.obs[static_cast<std::size_t>(ci)];
+      const std::int8_t c = a.obs[to_index(ci)];
       // Non-zeros of column c of B_a in block i: rows (r1, v1) and optionally (r2, v2).
       int r1 = c, r2 = -1;
       double v1 = ks.k, v2 = 0.0;
@@ -484,10 +483,10 @@ void WBL_KMP::bt_times(const SlotData& a, const double* x, int columns, double* 
         v2 = ks.kab;
       }
       for (int col = 0; col < columns; ++col) {
-        const double* xc = x + static_cast<std::size_t>(col) * kSysDim + row0;
+        const double* xc = x + to_index(col) * kSysDim + row0;
         double v = v1 * xc[r1];
         if (r2 >= 0) v += v2 * xc[r2];
-        out[static_cast<std::size_t>(col) * lda + ci] += v;
+        out[to_index(col) * lda + ci] += v;
       }
     }
   }
@@ -500,7 +499,7 @@ int WBL_KMP::first_row(const Input& s) const noexcept {
   // Same predicate as mul_linv_b's: L^-1 is lower triangular, so F = L^-1 B is zero above the first non-zero row
   // of B. All reads of F start here (saves the zero head in dots, axpys and the fill).
   for (int i = 0; i < count_; ++i)
-    if (sq_dist(s_[static_cast<std::size_t>(i)], s) <= cutoff_ * cutoff_) return i * O;
+    if (sq_dist(s_[to_index(i)], s) <= cutoff_ * cutoff_) return i * O;
   return n_;
 }
 
@@ -512,18 +511,19 @@ Status WBL_KMP::validate_via(const Via& via) const noexcept {
   std::array<int, O> obs{};
   int m = 0;
   for (int r = 0; r < O; ++r)
-    if (((via.observed >> r) & 1u) != 0u && via.sigma.coeff(r, r) < config_.dont_care_variance) obs[static_cast<std::size_t>(m++)] = r;
+    if (((via.observed >> r) & 1u) != 0u && via.sigma.coeff(r, r) < config_.dont_care_variance) obs[to_index(m++)] = r;
   if (m == 0) return Status::kInvalidArgument;
   OutputCov so = OutputCov::Zero();
   double scale = 0.0;
   for (int a = 0; a < m; ++a)
     for (int b = 0; b < m; ++b) {
-      so.coeffRef(a, b) = via.sigma.coeff(obs[static_cast<std::size_t>(a)], obs[static_cast<std::size_t>(b)]);
+      so.coeffRef(a, b) = via.sigma.coeff(obs[to_index(a)], obs[to_index(b)]);
       scale = std::max(scale, std::abs(so.coeff(a, b)));
     }
   for (int a = 0; a < m; ++a)
     for (int b = 0; b < a; ++b)
-      if (std::abs(so.coeff(a, b) - so.coeff(b, a)) > config_.symmetry_tolerance * scale) return Status::kInvalidArgument;
+      if (std::abs(so.coeff(a, b) - so.coeff(b, a)) > config_.symmetry_tolerance * scale)
+        return Status::kInvalidArgument;
   if (!kmp_detail::small_spd<O>(so, m)) return Status::kNotPositiveDefinite;
   if constexpr (I == 1) {
     if (via.s.coeff(0) < in_min_.coeff(0) || via.s.coeff(0) > in_max_.coeff(0)) return Status::kOutOfDomain;
@@ -541,42 +541,39 @@ void WBL_KMP::fill_slot(SlotData& slot, const Via& via) const noexcept {
   slot.m = 0;
   for (int r = 0; r < O; ++r) {
     const bool o = ((via.observed >> r) & 1u) != 0u && via.sigma.coeff(r, r) < config_.dont_care_variance;
-    slot.compact[static_cast<std::size_t>(r)] = static_cast<std::int8_t>(o ? slot.m : -1);
+    slot.compact[to_index(r)] = static_cast<std::int8_t>(o ? slot.m : -1);
     slot.y.coeffRef(r) = o ? y.coeff(r) : 0.0;
-    if (o) slot.obs[static_cast<std::size_t>(slot.m++)] = static_cast<std::int8_t>(r);
+    if (o) slot.obs[to_index(slot.m++)] = static_cast<std::int8_t>(r);
   }
   slot.sigma_obs.setZero();
   for (int a = 0; a < slot.m; ++a)
     for (int b = 0; b < slot.m; ++b)
-      slot.sigma_obs.coeffRef(a, b) =
-          via.sigma.coeff(slot.obs[static_cast<std::size_t>(a)], slot.obs[static_cast<std::size_t>(b)]);
+      slot.sigma_obs.coeffRef(a, b) = via.sigma.coeff(slot.obs[to_index(a)], slot.obs[to_index(b)]);
   slot.first = first_row(via.s);
   slot.id = kNoVia;
 }
 
 WBL_KMP_TEMPLATE
 bool WBL_KMP::factor_schur(System& sys, const int* list, int n, int buf) noexcept {
-  double* l = sys.schur[static_cast<std::size_t>(buf)].data();
+  double* l = sys.schur[to_index(buf)].data();
   std::array<int, V> off{};
   int m_total = 0;
   for (int k = 0; k < n; ++k) {
-    off[static_cast<std::size_t>(k)] = m_total;
-    m_total += slots_[static_cast<std::size_t>(list[k])].m;
+    off[to_index(k)] = m_total;
+    m_total += slots_[to_index(list[k])].m;
   }
   // Lower triangle of S = K(via, via)[obs, obs] + lambda Sigma_via - B^T A^-1 B from the cached cross blocks.
   for (int q = 0; q < n; ++q) {
-    const SlotData& sb = slots_[static_cast<std::size_t>(list[q])];
+    const SlotData& sb = slots_[to_index(list[q])];
     for (int p = q; p < n; ++p) {
-      const SlotData& sa = slots_[static_cast<std::size_t>(list[p])];
+      const SlotData& sa = slots_[to_index(list[p])];
       const OutputCov kab = kext(sa.s, sb.s);
       const double* cr = cross_block(sys, list[p], list[q]);
       for (int cj = 0; cj < sb.m; ++cj)
         for (int ci = 0; ci < sa.m; ++ci) {
-          double v = kab.coeff(sa.obs[static_cast<std::size_t>(ci)], sb.obs[static_cast<std::size_t>(cj)]) -
-                     cr[static_cast<std::size_t>(cj) * O + ci];
+          double v = kab.coeff(sa.obs[to_index(ci)], sb.obs[to_index(cj)]) - cr[to_index(cj) * O + ci];
           if (p == q) v += sys.lambda * sa.sigma_obs.coeff(ci, cj);
-          l[static_cast<std::size_t>(off[static_cast<std::size_t>(q)] + cj) * kViaRows +
-            static_cast<std::size_t>(off[static_cast<std::size_t>(p)] + ci)] = v;
+          l[to_index(off[to_index(q)] + cj) * kViaRows + to_index(off[to_index(p)] + ci)] = v;
         }
     }
   }
@@ -592,7 +589,7 @@ int WBL_KMP::slot_of(ViaId id) const noexcept {
   const int slot = static_cast<int>(id & 0xFFu) - 1;
   if (slot < 0 || slot >= kSlots) return -1;
   for (int k = 0; k < n_active_; ++k)
-    if (active_[static_cast<std::size_t>(k)] == slot) return slots_[static_cast<std::size_t>(slot)].id == id ? slot : -1;
+    if (active_[to_index(k)] == slot) return slots_[to_index(slot)].id == id ? slot : -1;
   return -1;
 }
 
@@ -611,7 +608,7 @@ Status WBL_KMP::apply(const Edit* edits, int count, ViaId* ids_out) noexcept {
     collect_live_slots(up);
     const int n_sys = separate_cov_ ? 2 : 1;
     for (int si = 0; si < n_sys; ++si) {
-      System& sys = sys_[static_cast<std::size_t>(si)];
+      System& sys = sys_[to_index(si)];
       compute_new_blocks(sys, si == 0, up);
       if (!factor_schur(sys, up.list.data(), up.n_list, nxt)) return Status::kNotPositiveDefinite;
     }
@@ -632,7 +629,8 @@ Status WBL_KMP::validate_edits(const Edit* edits, int count) const noexcept {
   if (edits == nullptr || count < 1 || count > kKmpMaxViaEditsPerUpdate) return Status::kInvalidArgument;
   for (int e = 0; e < count; ++e) {
     if (edits[e].kind == ViaEditKind::kRemove) continue;
-    if (edits[e].kind != ViaEditKind::kUpsert && edits[e].kind != ViaEditKind::kReplace) return Status::kInvalidArgument;
+    if (edits[e].kind != ViaEditKind::kUpsert && edits[e].kind != ViaEditKind::kReplace)
+      return Status::kInvalidArgument;
     const Status st = validate_via(edits[e].via);
     if (st != Status::kOk) return st;
   }
@@ -642,12 +640,12 @@ Status WBL_KMP::validate_edits(const Edit* edits, int count) const noexcept {
 WBL_KMP_TEMPLATE
 Status WBL_KMP::build_active_list(const Edit* edits, int count, PendingUpdate& up) noexcept {
   up.n_list = n_active_;
-  for (int k = 0; k < n_active_; ++k) up.list[static_cast<std::size_t>(k)] = active_[static_cast<std::size_t>(k)];
-  for (int k = 0; k < n_active_; ++k) up.taken[static_cast<std::size_t>(active_[static_cast<std::size_t>(k)])] = true;
+  for (int k = 0; k < n_active_; ++k) up.list[to_index(k)] = active_[to_index(k)];
+  for (int k = 0; k < n_active_; ++k) up.taken[to_index(active_[to_index(k)])] = true;
   up.n_new = 0;
   for (int e = 0; e < count; ++e) {
     const Edit& ed = edits[e];
-    up.edit_slot[static_cast<std::size_t>(e)] = -1;
+    up.edit_slot[to_index(e)] = -1;
     if (ed.kind == ViaEditKind::kRemove || ed.kind == ViaEditKind::kReplace) {
       const int pos = find_listed(up, ed.target);
       if (pos < 0) return Status::kNotFound;
@@ -660,12 +658,12 @@ Status WBL_KMP::build_active_list(const Edit* edits, int count, PendingUpdate& u
     }
     if (up.n_list >= V) return Status::kCapacityExceeded;
     int f = 0;
-    while (up.taken[static_cast<std::size_t>(f)]) ++f;  // terminates: <= V committed + <= kMaxEdits added < kSlots
-    up.taken[static_cast<std::size_t>(f)] = true;
-    fill_slot(slots_[static_cast<std::size_t>(f)], ed.via);
-    up.list[static_cast<std::size_t>(up.n_list++)] = f;
-    up.new_slot[static_cast<std::size_t>(up.n_new++)] = f;
-    up.edit_slot[static_cast<std::size_t>(e)] = f;
+    while (up.taken[to_index(f)]) ++f;  // terminates: <= V committed + <= kMaxEdits added < kSlots
+    up.taken[to_index(f)] = true;
+    fill_slot(slots_[to_index(f)], ed.via);
+    up.list[to_index(up.n_list++)] = f;
+    up.new_slot[to_index(up.n_new++)] = f;
+    up.edit_slot[to_index(e)] = f;
   }
   return Status::kOk;
 }
@@ -675,7 +673,7 @@ int WBL_KMP::find_listed(const PendingUpdate& up, ViaId id) const noexcept {
   const int slot = slot_of(id);
   if (slot < 0) return -1;
   for (int k = 0; k < up.n_list; ++k)
-    if (up.list[static_cast<std::size_t>(k)] == slot) return k;
+    if (up.list[to_index(k)] == slot) return k;
   return -1;
 }
 
@@ -684,7 +682,7 @@ int WBL_KMP::find_listed_near(const PendingUpdate& up, const Input& s) const noe
   int best = -1;
   double best_d2 = config_.via_replace_tolerance * config_.via_replace_tolerance;
   for (int k = 0; k < up.n_list; ++k) {
-    const double d2 = sq_dist(slots_[static_cast<std::size_t>(up.list[static_cast<std::size_t>(k)])].s, s);
+    const double d2 = sq_dist(slots_[to_index(up.list[to_index(k)])].s, s);
     if (d2 <= best_d2) {
       best_d2 = d2;
       best = k;
@@ -698,10 +696,10 @@ void WBL_KMP::collect_live_slots(PendingUpdate& up) const noexcept {
   // New slots that an earlier edit of this call already replaced are not in the list: drop them.
   up.n_live = 0;
   for (int t = 0; t < up.n_new; ++t) {
-    const int f = up.new_slot[static_cast<std::size_t>(t)];
+    const int f = up.new_slot[to_index(t)];
     if (!up.listed(f)) continue;
-    up.live_data[static_cast<std::size_t>(up.n_live)] = &slots_[static_cast<std::size_t>(f)];
-    up.live_slot[static_cast<std::size_t>(up.n_live++)] = f;
+    up.live_data[to_index(up.n_live)] = &slots_[to_index(f)];
+    up.live_slot[to_index(up.n_live++)] = f;
   }
 }
 
@@ -709,28 +707,26 @@ WBL_KMP_TEMPLATE
 void WBL_KMP::compute_new_blocks(System& sys, bool base_system, const PendingUpdate& up) noexcept {
   std::array<double*, kKmpMaxViaEditsPerUpdate> outs{};
   for (int t = 0; t < up.n_live; ++t) {
-    outs[static_cast<std::size_t>(t)] = f_col(sys, up.live_slot[static_cast<std::size_t>(t)], 0);
+    outs[to_index(t)] = f_col(sys, up.live_slot[to_index(t)], 0);
   }
   if (up.n_live > 0) mul_linv_b(sys, up.live_data.data(), outs.data(), up.n_live);
   for (int t = 0; t < up.n_live; ++t) {
-    const int a = up.live_slot[static_cast<std::size_t>(t)];
-    const SlotData& sa = slots_[static_cast<std::size_t>(a)];
-    if (base_system) bt_times(sa, alpha0_.data(), 1, b_alpha0_.data() + static_cast<std::size_t>(a) * O, O);
+    const int a = up.live_slot[to_index(t)];
+    const SlotData& sa = slots_[to_index(a)];
+    if (base_system) bt_times(sa, alpha0_.data(), 1, b_alpha0_.data() + to_index(a) * O, O);
     for (int k = 0; k < up.n_list; ++k) {
-      const int b = up.list[static_cast<std::size_t>(k)];
-      const SlotData& sb = slots_[static_cast<std::size_t>(b)];
+      const int b = up.list[to_index(k)];
+      const SlotData& sb = slots_[to_index(b)];
       // F_a^T F_b over the rows where both can be non-zero; the mirror block F_b^T F_a is its transpose.
       double* ab = cross_block(sys, a, b);
       const int f0 = std::max(sa.first, sb.first);
       for (int cj = 0; cj < sb.m; ++cj)
         for (int ci = 0; ci < sa.m; ++ci)
-          ab[static_cast<std::size_t>(cj) * O + ci] =
-              detail::dot(f_col(sys, a, ci) + f0, f_col(sys, b, cj) + f0, n_ - f0);
+          ab[to_index(cj) * O + ci] = detail::dot(f_col(sys, a, ci) + f0, f_col(sys, b, cj) + f0, n_ - f0);
       if (b != a) {
         double* ba = cross_block(sys, b, a);
         for (int cj = 0; cj < sb.m; ++cj)
-          for (int ci = 0; ci < sa.m; ++ci)
-            ba[static_cast<std::size_t>(ci) * O + cj] = ab[static_cast<std::size_t>(cj) * O + ci];
+          for (int ci = 0; ci < sa.m; ++ci) ba[to_index(ci) * O + cj] = ab[to_index(cj) * O + ci];
       }
     }
   }
@@ -740,57 +736,55 @@ WBL_KMP_TEMPLATE
 void WBL_KMP::solve_via_weights(const PendingUpdate& up, int buf, ViaSolution& x) const noexcept {
   int m_total = 0;
   for (int k = 0; k < up.n_list; ++k) {
-    const int slot = up.list[static_cast<std::size_t>(k)];
-    const SlotData& sl = slots_[static_cast<std::size_t>(slot)];
-    const double* b_alpha0 = b_alpha0_.data() + static_cast<std::size_t>(slot) * O;
-    for (int ci = 0; ci < sl.m; ++ci)
-      x[static_cast<std::size_t>(m_total + ci)] = sl.y.coeff(sl.obs[static_cast<std::size_t>(ci)]) - b_alpha0[ci];
+    const int slot = up.list[to_index(k)];
+    const SlotData& sl = slots_[to_index(slot)];
+    const double* b_alpha0 = b_alpha0_.data() + to_index(slot) * O;
+    for (int ci = 0; ci < sl.m; ++ci) x[to_index(m_total + ci)] = sl.y.coeff(sl.obs[to_index(ci)]) - b_alpha0[ci];
     m_total += sl.m;
   }
-  const double* l0 = sys_[0].schur[static_cast<std::size_t>(buf)].data();
+  const double* l0 = sys_[0].schur[to_index(buf)].data();
   detail::forward_subst(l0, m_total, kViaRows, x.data());
   detail::backward_subst_t(l0, m_total, kViaRows, x.data());
 }
 
 WBL_KMP_TEMPLATE
 void WBL_KMP::store_weights(const PendingUpdate& up, const ViaSolution& x, int buf) noexcept {
-  double* alpha_next = alpha_[static_cast<std::size_t>(buf)].data();
+  double* alpha_next = alpha_[to_index(buf)].data();
   // u = F alpha_via is zero above the first row any listed F column can reach.
   int u_first = n_;
-  for (int k = 0; k < up.n_list; ++k)
-    u_first = std::min(u_first, slots_[static_cast<std::size_t>(up.list[static_cast<std::size_t>(k)])].first);
+  for (int k = 0; k < up.n_list; ++k) u_first = std::min(u_first, slots_[to_index(up.list[to_index(k)])].first);
   std::fill_n(u_.data() + u_first, n_ - u_first, 0.0);
   int off = 0;
   for (int k = 0; k < up.n_list; ++k) {
-    const int slot = up.list[static_cast<std::size_t>(k)];
-    const SlotData& sl = slots_[static_cast<std::size_t>(slot)];
-    double* wv = alpha_next + kSysDim + static_cast<std::size_t>(slot) * O;
+    const int slot = up.list[to_index(k)];
+    const SlotData& sl = slots_[to_index(slot)];
+    double* wv = alpha_next + kSysDim + to_index(slot) * O;
     for (int r = 0; r < O; ++r) wv[r] = 0.0;
     for (int ci = 0; ci < sl.m; ++ci) {
-      const double xa = x[static_cast<std::size_t>(off + ci)];
-      wv[sl.obs[static_cast<std::size_t>(ci)]] = xa;
+      const double xa = x[to_index(off + ci)];
+      wv[sl.obs[to_index(ci)]] = xa;
       detail::axpy(u_.data() + sl.first, xa, f_col(sys_[0], slot, ci) + sl.first, n_ - sl.first);
     }
     off += sl.m;
   }
   detail::lower_t_matvec(sys_[0].linv.data(), n_, kSysDim, u_.data(), alpha_next, u_first);
-  for (int k = 0; k < n_; ++k) alpha_next[k] = alpha0_[static_cast<std::size_t>(k)] - alpha_next[k];
+  for (int k = 0; k < n_; ++k) alpha_next[k] = alpha0_[to_index(k)] - alpha_next[k];
 }
 
 WBL_KMP_TEMPLATE
 void WBL_KMP::commit_update(const PendingUpdate& up, int count, ViaId* ids_out, int buf) noexcept {
   for (int e = 0; e < count; ++e) {
-    const int f = up.edit_slot[static_cast<std::size_t>(e)];
+    const int f = up.edit_slot[to_index(e)];
     ViaId id = kNoVia;
     if (f >= 0 && up.listed(f)) {
       id = (static_cast<ViaId>(next_serial_) << 8) | static_cast<ViaId>(f + 1);
       next_serial_ = (next_serial_ + 1u) & 0xFFFFFFu;
       if (next_serial_ == 0u) next_serial_ = 1u;
-      slots_[static_cast<std::size_t>(f)].id = id;
+      slots_[to_index(f)].id = id;
     }
     if (ids_out != nullptr) ids_out[e] = id;
   }
-  for (int k = 0; k < up.n_list; ++k) active_[static_cast<std::size_t>(k)] = up.list[static_cast<std::size_t>(k)];
+  for (int k = 0; k < up.n_list; ++k) active_[to_index(k)] = up.list[to_index(k)];
   n_active_ = up.n_list;
   cur_ = buf;
 }
@@ -841,14 +835,14 @@ void WBL_KMP::clear_vias() noexcept {
 WBL_KMP_TEMPLATE
 ViaId WBL_KMP::via_id(int i) const noexcept {
   if (i < 0 || i >= n_active_) return kNoVia;
-  return slots_[static_cast<std::size_t>(active_[static_cast<std::size_t>(i)])].id;
+  return slots_[to_index(active_[to_index(i)])].id;
 }
 
 WBL_KMP_TEMPLATE
 Status WBL_KMP::get_via(ViaId id, Via& out) const noexcept {
   const int slot = slot_of(id);
   if (slot < 0) return Status::kNotFound;
-  const SlotData& sl = slots_[static_cast<std::size_t>(slot)];
+  const SlotData& sl = slots_[to_index(slot)];
   out.s = sl.s;
   out.mu = sl.mu_raw;
   out.sigma = sl.sigma_raw;
@@ -861,7 +855,7 @@ ViaId WBL_KMP::find_via(const Input& s) const noexcept {
   ViaId best = kNoVia;
   double best_d2 = config_.via_replace_tolerance * config_.via_replace_tolerance;
   for (int k = 0; k < n_active_; ++k) {
-    const SlotData& sl = slots_[static_cast<std::size_t>(active_[static_cast<std::size_t>(k)])];
+    const SlotData& sl = slots_[to_index(active_[to_index(k)])];
     const double d2 = sq_dist(sl.s, s);
     if (d2 <= best_d2) {
       best_d2 = d2;

@@ -9,8 +9,8 @@
 // bound (the previous yaw's answer) makes most calls cheap. Fixed capacity, no allocation, bounded work.
 #include <array>
 
-#include "wbl/world/detail/planar.hpp"
 #include "wbl/config.hpp"
+#include "wbl/world/detail/planar.hpp"
 
 namespace wbl::world::planar {
 

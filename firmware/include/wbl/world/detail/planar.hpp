@@ -38,8 +38,7 @@ void make_rectangle(const Vec2& centre, double a, double b, const Vec2& axis, Po
 /// the origin: the base origin is in it exactly when the footprint overlaps the obstacle, and dist(origin, sum)
 /// is the footprint's distance to the obstacle (both rectangles are convex and the footprint is centrally
 /// symmetric).
-void make_configuration_obstacle(const Obstacle& obstacle, double a, double b, const Vec2& axis,
-                                 Polygon& out) noexcept;
+void make_configuration_obstacle(const Obstacle& obstacle, double a, double b, const Vec2& axis, Polygon& out) noexcept;
 
 /// max_i (n[i] . q - offset[i]): the signed distance when q is inside, a lower bound of it outside.
 [[nodiscard]] double distance_lower_bound(const Polygon& p, const Vec2& q) noexcept;

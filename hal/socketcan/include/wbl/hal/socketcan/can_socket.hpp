@@ -16,21 +16,21 @@
 namespace wbl::hal::socketcan {
 
 inline constexpr std::size_t kMaxFilters = 16;
-inline constexpr std::size_t kRxBatch = 32;  ///< frames per recvmmsg call
+inline constexpr std::size_t kRxBatch = 32;    ///< frames per recvmmsg call
 inline constexpr std::size_t kIfNameCap = 16;  ///< IFNAMSIZ
 
 struct CanSocketConfig {
   std::array<char, kIfNameCap> iface{};  ///< interface name, e.g. "vcan0" (set with set_iface)
   bool want_fd = true;                   ///< enable CAN FD if the kernel and the interface (MTU 72) support it
   std::array<std::uint32_t, kMaxFilters> filter_ids{};  ///< exact 11-bit IDs to receive
-  std::size_t filter_count = 0;          ///< 0 = receive every ID
-  bool receive_all = false;              ///< with filter_count == 0: true = all IDs, false = no data frames at all
-  std::uint32_t err_mask = 0;            ///< CAN_ERR_* classes to receive as error frames (0 = none)
-  bool loopback = true;                  ///< CAN_RAW_LOOPBACK: other local sockets see our frames
-  bool recv_own = false;                 ///< CAN_RAW_RECV_OWN_MSGS
-  int rcvbuf_bytes = 0;                  ///< SO_RCVBUF (0 = kernel default)
-  std::uint8_t enobufs_retries = 3;      ///< bounded retry on ENOBUFS/EAGAIN
-  std::uint32_t enobufs_wait_us = 100;   ///< [us] pause before each retry (worst case retries * wait per frame)
+  std::size_t filter_count = 0;                         ///< 0 = receive every ID
+  bool receive_all = false;             ///< with filter_count == 0: true = all IDs, false = no data frames at all
+  std::uint32_t err_mask = 0;           ///< CAN_ERR_* classes to receive as error frames (0 = none)
+  bool loopback = true;                 ///< CAN_RAW_LOOPBACK: other local sockets see our frames
+  bool recv_own = false;                ///< CAN_RAW_RECV_OWN_MSGS
+  int rcvbuf_bytes = 0;                 ///< SO_RCVBUF (0 = kernel default)
+  std::uint8_t enobufs_retries = 3;     ///< bounded retry on ENOBUFS/EAGAIN
+  std::uint32_t enobufs_wait_us = 100;  ///< [us] pause before each retry (worst case retries * wait per frame)
 
   /// Copies `name` (truncated to 15 characters).
   void set_iface(const char* name) noexcept;

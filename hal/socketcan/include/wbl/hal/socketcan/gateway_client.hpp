@@ -17,16 +17,16 @@ namespace wbl::hal::socketcan {
 
 struct GatewayClientConfig {
   protocol::LinkMonitorConfig monitor{};
-  TimeUs base_cmd_period_us = 2'000;    ///< [us] BASE_CMD rate; write() calls in between are coalesced
-  TimeUs heartbeat_period_us = 100'000; ///< [us] CTRL_HEARTBEAT rate
-  TimeUs stop_repeat_us = 10'000;       ///< [us] STOP re-sent while faulted (a lost STOP is re-sent)
-  bool clear_on_start = true;           ///< start() sends CLEAR (the operator starting a session is the explicit clear)
+  TimeUs base_cmd_period_us = 2'000;     ///< [us] BASE_CMD rate; write() calls in between are coalesced
+  TimeUs heartbeat_period_us = 100'000;  ///< [us] CTRL_HEARTBEAT rate
+  TimeUs stop_repeat_us = 10'000;        ///< [us] STOP re-sent while faulted (a lost STOP is re-sent)
+  bool clear_on_start = true;  ///< start() sends CLEAR (the operator starting a session is the explicit clear)
   /// Lock-step (simulated time, CI under user-mode Linux): read(ArmState&) waits, up to lockstep_wait_us of wall
   /// time, for the ARM_STATE that echoes the last ARM_CMD, so the gateway emulator and the controller advance tick by
   /// tick regardless of OS latency.
   bool lockstep = false;
   std::uint32_t lockstep_wait_us = 2'000'000;
-  std::uint8_t max_rx_batches = 8;      ///< receive calls per poll (x kRxBatch frames)
+  std::uint8_t max_rx_batches = 8;  ///< receive calls per poll (x kRxBatch frames)
   [[nodiscard]] Status validate() const noexcept;
 };
 
@@ -43,8 +43,8 @@ class ManualClock final : public hal::Clock {
 
 struct ClientStats {
   std::uint32_t arm_cmds_sent = 0, base_cmds_sent = 0, stops_sent = 0, clears_sent = 0, heartbeats_sent = 0;
-  std::uint32_t tx_errors = 0;        ///< sends that failed (kBusy after retries, kIoError)
-  std::uint32_t clamped_values = 0;   ///< command values clamped to the protocol range
+  std::uint32_t tx_errors = 0;       ///< sends that failed (kBusy after retries, kIoError)
+  std::uint32_t clamped_values = 0;  ///< command values clamped to the protocol range
   std::uint32_t lockstep_timeouts = 0;
 };
 
