@@ -14,25 +14,13 @@
 #include "wbl/kinematics/panda.hpp"
 #include "wbl/sim/run/report.hpp"
 #include "wbl/sim/run/runner.hpp"
+#include "shipped_sim_model.hpp"
 
 namespace wbl::sim::run {
 namespace {
 
-const std::string& model_path() {
-  static const std::string path = default_model_path();
-  return path;
-}
-
-const model::ModelImage& model() {
-  static std::unique_ptr<model::ModelImage> m = [] {
-    auto p = std::make_unique<model::ModelImage>();
-    std::string err;
-    const bool loaded = load_model_file(model_path(), *p, &err);
-    EXPECT_TRUE(loaded) << err;
-    return p;
-  }();
-  return *m;
-}
+const std::string& model_path() { return test::shipped_sim_model_path(); }
+const model::ModelImage& model() { return test::shipped_sim_model(); }
 
 Scenario scenario(const std::string& name) {
   const auto r = load_scenario(std::string(WBL_SOURCE_DIR) + "/host/data/scenarios/" + name + ".scn");
