@@ -82,9 +82,10 @@ TEST(CampaignGenerator, CaseIDoesNotDependOnTheCampaignSize) {
 
 TEST(CampaignGenerator, TextsAreThoseOfTheReferenceBuild) {
   // A generator change that moves any sampled number changes this hash (update it deliberately, with the reason;
-  // last: the skill's shorter automatic reach lead, 1.5 s at 0.5 m/s, moves every reach time);
+  // last: a reach target counts as reachable up to the validated reach shell's top, 1.312 m, which changes the
+  // reach cases' expectation texts);
   // a platform whose build gives another hash is not bit-reproducible.
-  EXPECT_EQ(texts_hash(cases(1, 9)), 0x8e21a26e8d5c956full) << std::hex << texts_hash(cases(1, 9));
+  EXPECT_EQ(texts_hash(cases(1, 9)), 0x2cfea7b0ae7e34b0ull) << std::hex << texts_hash(cases(1, 9));
 }
 
 TEST(CampaignGenerator, EveryGeneratedFileParsesAndNamesItsCase) {

@@ -2,6 +2,7 @@
 // its value and limit), and summary.json stays valid JSON when a value is not finite.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <string>
@@ -162,11 +163,13 @@ TEST(ReportChecks, APickIsJudgedAtItsViaTimeAndAReplacedTargetIsNotRequired) {
   RunEvent first, pick;
   first.t = 0.1;
   first.t_via = 0.9;  // replaced at 0.2 s, before its via time: not required
+  first.goal.tau_via = 0.9;
   first.move_index = 0;
   first.goal.sequence = 2;
   first.goal.target = Vec3(5, 5, 1);
   pick.t = 0.2;
   pick.t_via = 0.6;
+  pick.goal.tau_via = 0.6;  // the fake's reference clock runs at the nominal rate: tau = t
   pick.move_index = 1;
   pick.goal.sequence = 3;
   pick.goal.pick = true;
@@ -189,7 +192,39 @@ TEST(ReportChecks, APickIsJudgedAtItsViaTimeAndAReplacedTargetIsNotRequired) {
   f.row(600)[k_ee_vx] += 0.04;  // 4 cm/s off at the via time (and at the grasp)
   EXPECT_EQ(f.failed(), Names{"pick velocity at the via time"});
   f.rec.events[0].t_via = 0.15;  // now the first target was due before it was replaced: it is required, missed
+  f.rec.events[0].goal.tau_via = 0.15;
   EXPECT_EQ(f.failed(), (Names{"target 1 reached (reach)", "pick velocity at the via time"}));
+}
+
+TEST(ReportChecks, APickIsJudgedWhenTheGovernedClockReachesItsViaPoint) {
+  Fake f;
+  f.rec.config.grasp = true;
+  RunEvent pick;
+  pick.t = 0.1;
+  pick.t_via = 0.6;  // planned at the nominal rate
+  pick.goal.tau_via = 0.6;
+  pick.move_index = 0;
+  pick.goal.sequence = 2;
+  pick.goal.pick = true;
+  pick.goal.velocity = Vec3(0.05, 0.16, 0.07);
+  pick.goal.target = Vec3(f.rows[0][k_ee_px], f.rows[0][k_ee_py], f.rows[0][k_ee_pz]);
+  f.rec.events = {pick};
+  // The clock ran slow for a while (the robot lagged): the reference reaches tau = 0.6 at t = 0.75 s, where the EE
+  // passes at the contact velocity; at the planned 0.6 s it is still slower.
+  for (int k = 0; k < 1000; ++k) {
+    f.row(k)[k_tau] = k < 300 ? k * 1e-3 : std::max(0.3, k * 1e-3 - 0.15);
+    for (int i = 0; i < 3; ++i) f.row(k)[k_obj_x + i] = pick.goal.target[i];
+    if (k >= 750) f.row(k)[k_gripper] = k < 900 ? 1.0 : 0.0;
+  }
+  for (int i = 0; i < 3; ++i) f.row(750)[k_ee_vx + i] = pick.goal.velocity[i];
+  f.rec.task.place_position = Vec3(f.rows[0][k_ee_px], f.rows[0][k_ee_py], 0.9);
+  EXPECT_EQ(f.failed(), Names{});
+  const Summary s = summarize(f.record());
+  ASSERT_EQ(s.targets.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.targets[0].t_reached, 0.75);
+  // A clock that never gets there: the pick velocity is not met (and says why).
+  for (int k = 0; k < 1000; ++k) f.row(k)[k_tau] = std::min(k * 1e-3, 0.5);
+  EXPECT_EQ(f.failed(), Names{"pick velocity at the via time"});
 }
 
 /// A minimal RFC 8259 validator: true if `s` is one JSON value (no NaN/Infinity literals).

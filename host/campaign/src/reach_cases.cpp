@@ -114,7 +114,7 @@ void make_reach_case(SplitMix64& rng, const TaskTiming& timing, CampaignCase& ou
     out.reachable = out.reachable && m.reachable;
   }
   char bound[96];
-  std::snprintf(bound, sizeof bound, "the Panda's reach with the hand down (%.3f m)", max_tcp_height());
+  std::snprintf(bound, sizeof bound, "the validated reach shell's top with the hand down (%.3f m)", max_tcp_height());
   out.expectation = std::string(out.reachable ? "every target in free space below " : "a target above ") + bound;
 }
 

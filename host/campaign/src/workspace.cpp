@@ -1,6 +1,7 @@
 #include "wbl/campaign/workspace.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "wbl/kinematics/whole_body.hpp"
 #include "wbl/skill/goal_policy.hpp"
@@ -22,7 +23,12 @@ world::Obstacle lab_table() noexcept {
 }
 
 double max_tcp_height() noexcept {
-  return kinematics::MountConfig{}.z + world::kShoulderHeight + world::kWristReachBound - world::kHandLength;
+  // Highest link7 rise of the shell: the wrist centre as close to the shoulder's vertical axis as the shell lets
+  // link7 come (horizontal_min less the wrist offset), at the shell's wrist distance.
+  const world::ArmReach shell{};
+  const double wrist_horizontal = shell.horizontal_min - world::kWristOffset;
+  const double rise = std::sqrt(shell.wrist_max * shell.wrist_max - wrist_horizontal * wrist_horizontal);
+  return kinematics::MountConfig{}.z + world::kShoulderHeight + rise - world::kHandLength;
 }
 
 bool over_box(const world::Obstacle& box, double x, double y, double margin) noexcept {

@@ -264,6 +264,12 @@ Summary summarize(const RunRecord& run, const Tolerances& tol) {
     // The demonstrated target (no update) is due at the learned pick time.
     tc.t_via = e.goal.changed ? e.t_via
                               : (run.task.tau_pick - log[0][k_tau]) / std::max(s.time_rate, 1e-9);
+    // The via-point is due when the reference clock gets there: the first tick from the update on whose
+    // reference time is at or past the via-point's.
+    const double tau_via = e.goal.changed ? e.goal.tau_via : run.task.tau_pick;
+    for (std::size_t i = 0; i < n && tc.t_reached < 0.0; ++i) {
+      if (log[i][k_t] >= e.t && log[i][k_tau] >= tau_via) tc.t_reached = log[i][k_t];
+    }
     const double t_end = m + 1 < objects.size() ? objects[m + 1]->t : 1e18;
     if (m + 1 < objects.size()) tc.t_replaced = t_end;
     // Required: accepted, not replaced before its via time, due within the run; a target the reference already
@@ -277,7 +283,7 @@ Summary summarize(const RunRecord& run, const Tolerances& tol) {
       if (r[k_t] < e.t || r[k_t] >= t_end) continue;
       const double d = (Vec3(r[k_ee_px], r[k_ee_py], r[k_ee_pz]) - e.goal.target).norm();
       if (d < tc.min_distance) tc.min_distance = d, tc.t_min = r[k_t];
-      if (std::abs(r[k_t] - tc.t_via) < 0.5 * dt) tc.distance_at_via = d;
+      if (tc.t_reached >= 0.0 && std::abs(r[k_t] - tc.t_reached) < 0.5 * dt) tc.distance_at_via = d;
     }
     tc.reached = tc.min_distance <= tol.target_reach;
     s.targets.push_back(tc);
@@ -315,7 +321,7 @@ Summary summarize(const RunRecord& run, const Tolerances& tol) {
     if (!pick->changed) s.requested_velocity = run.task.contact_velocity;
     bool at_via = false;
     for (std::size_t i = 0; i < n; ++i) {
-      if (std::abs(log[i][k_t] - pick->t_via) < 0.5 * dt) {
+      if (pick->t_reached >= 0.0 && std::abs(log[i][k_t] - pick->t_reached) < 0.5 * dt) {
         s.via_velocity = Vec3(log[i][k_ee_vx], log[i][k_ee_vy], log[i][k_ee_vz]);
         at_via = true;
       }
@@ -324,8 +330,10 @@ Summary summarize(const RunRecord& run, const Tolerances& tol) {
     add_check(s, "object grasped", s.grasped ? 1.0 : 0.0, 1.0, "", true,
               s.grasped ? "t = " + fmt("%.3f", s.t_grasp) + " s" : "never");
     add_check(s, "pick velocity at the via time", s.pick_velocity_error, tol.pick_velocity, "m/s", false,
-              "EE " + vec3(s.via_velocity) + " vs requested " + vec3(s.requested_velocity) + " at t = " +
-                  fmt("%.2f", pick->t_via) + " s");
+              pick->t_reached < 0.0
+                  ? "the reference never reached the via-point (planned for t = " + fmt("%.2f", pick->t_via) + " s)"
+                  : "EE " + vec3(s.via_velocity) + " vs requested " + vec3(s.requested_velocity) + " at t = " +
+                        fmt("%.2f", pick->t_reached) + " s (planned " + fmt("%.2f", pick->t_via) + " s)");
     add_check(s, "object placed", s.placed ? 1.0 : 0.0, 1.0, "", true,
               s.placed ? "t = " + fmt("%.3f", s.t_release) + " s" : "the gripper never opened at the place point");
     if (s.placed) {
@@ -485,7 +493,7 @@ std::string summary_json(const Summary& s) {
   for (std::size_t i = 0; i < s.targets.size(); ++i) {
     const auto& t = s.targets[i];
     o << (i ? ",\n    " : "\n    ") << "{\"move\": " << t.move << ", \"kind\": \"" << (t.pick ? "pick" : "reach")
-      << "\", \"t_move_s\": " << num(t.t_move) << ", \"t_via_s\": " << num(t.t_via) << ", \"target_m\": "
+      << "\", \"t_move_s\": " << num(t.t_move) << ", \"t_via_s\": " << num(t.t_via) << ", \"t_reached_s\": " << num(t.t_reached) << ", \"target_m\": "
       << v3(t.target) << ", \"changed\": " << boolean(t.changed) << ", \"base_goal\": "
       << arr({t.base_goal[0], t.base_goal[1], t.base_goal[2]}) << ", \"outside_demos\": " << boolean(t.outside_demos)
       << ", \"min_distance_m\": " << num(t.min_distance) << ", \"t_min_s\": " << num(t.t_min)

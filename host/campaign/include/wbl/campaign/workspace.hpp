@@ -31,9 +31,13 @@ struct TaskTiming {
 /// The first table of world::paper_lab() (x 3.40-4.20 m, y -0.30-1.60 m, top 0.723 m).
 [[nodiscard]] world::Obstacle lab_table() noexcept;
 
-/// [m] highest hand TCP any Panda configuration reaches with the hand pointing down, from the default mount:
-/// mount z + shoulder height + the wrist-centre reach bound - the hand length (wbl/world/arm_reach.hpp), 1.350 m.
-/// A physical bound, not the skill's (more conservative) reach shell: a target above it is unreachable.
+/// [m] highest hand TCP the robot serves with the hand pointing down, from the default mount: the top of the
+/// validated reach shell (world::ArmReach defaults, wbl/world/arm_reach.hpp), 1.312 m. Above it a target is
+/// unreachable for this robot: the kinematic bound (mount z + shoulder height + kWristReachBound - hand length =
+/// 1.350 m) needs the wrist centre straight above the shoulder, with the hand hanging beside the arm's own upper
+/// links; with the hand kept the shell's horizontal_min (0.25 m) off the shoulder axis the bound is 1.331 m, and
+/// the last 2 cm below it have the arm within 2 cm of its singular full stretch, where no configuration inside the
+/// joint limits is guaranteed (the shell's wrist_max margin). Targets above 1.312 m must be refused up front.
 [[nodiscard]] double max_tcp_height() noexcept;
 
 /// True if (x, y) lies over `box` grown by `margin` on every side.

@@ -38,13 +38,17 @@ struct TargetCheck {
   int move = 0;                     ///< 1-based move number, 0 = the object at the start
   bool pick = false;
   Vec3 target = Vec3::Zero();       ///< [m] W
-  double t_move = 0.0, t_via = 0.0; ///< [s]
+  double t_move = 0.0, t_via = 0.0; ///< [s] t_via: planned, at the nominal reference rate
+  /// [s] run time at which the reference clock reached the via-point's reference time (the governed clock slows
+  /// when the robot lags or a via-point would need more than the speed caps, so this can be later than t_via);
+  /// -1 = not reached within the run
+  double t_reached = -1.0;
   double t_replaced = -1.0;         ///< [s] when a later move replaced it (-1 = never)
   bool required = true;             ///< false: replaced before its via time
   bool changed = true;              ///< false: the reference already encoded it (no update)
   double min_distance = 0.0;        ///< [m] min |EE - target| while this target was active
   double t_min = 0.0;               ///< [s] when
-  double distance_at_via = -1.0;    ///< [m] at t_via (-1 = outside the active window)
+  double distance_at_via = -1.0;    ///< [m] at t_reached (-1 = not reached or outside the active window)
   BaseVec base_goal = BaseVec::Zero();  ///< M-KMP base pose for the target
   bool outside_demos = false;
   Status status = Status::kOk;
