@@ -82,10 +82,10 @@ TEST(CampaignGenerator, CaseIDoesNotDependOnTheCampaignSize) {
 
 TEST(CampaignGenerator, TextsAreThoseOfTheReferenceBuild) {
   // A generator change that moves any sampled number changes this hash (update it deliberately, with the reason;
-  // last: a reach target counts as reachable up to the validated reach shell's top, 1.312 m, which changes the
-  // reach cases' expectation texts);
+  // last: pick-and-place runs last 10 s longer (time to walk around the table and back), and a move after the
+  // place counts as in time only if the skill's distance-based reach lead fits in the span);
   // a platform whose build gives another hash is not bit-reproducible.
-  EXPECT_EQ(texts_hash(cases(1, 9)), 0x2cfea7b0ae7e34b0ull) << std::hex << texts_hash(cases(1, 9));
+  EXPECT_EQ(texts_hash(cases(1, 9)), 0xf5c9437b8308a9c4ull) << std::hex << texts_hash(cases(1, 9));
 }
 
 TEST(CampaignGenerator, EveryGeneratedFileParsesAndNamesItsCase) {

@@ -193,6 +193,36 @@ TEST_F(ReactiveTest, AllGoalSlotsFitAndTheBufferNeverOverflows) {
   EXPECT_EQ(tkmp_->via_count(), wbl::kTkmpViaCapacity);
 }
 
+TEST_F(ReactiveTest, ASettleWithTheHandAlsoPinsTheEePositionThereAndNotTheVelocity) {
+  ASSERT_EQ(rr_.start(0.0, time_truth(0.0).head<3>(), time_truth(0.0).tail<3>()), Status::kOk);
+  Goal g;
+  g.t_via = 8.0;
+  g.ee_position = time_truth(8.0).head<3>() + Eigen::Vector3d(0.1, 0.15, 0.0);
+  g.base_given = true;
+  g.base_pose = time_truth(8.0).tail<3>() + wbl::BaseVec(-0.3, 0.4, -0.5);
+  g.base_settle = 0.6;
+  g.settle_hand = true;
+  g.settle_ee_position = g.ee_position + Eigen::Vector3d(0.0, 0.0, 0.08);
+  GoalResult res;
+  ASSERT_EQ(rr_.set_goal(2.0, g, &res), Status::kOk);
+  ASSERT_TRUE(res.settled);
+  const double t_settle = g.t_via - g.base_settle;
+  EXPECT_LE((at(t_settle).ee_position - g.settle_ee_position).norm(), 1e-3);
+  EXPECT_LE((at(t_settle).base_pose - g.base_pose).norm(), 1e-3);
+  EXPECT_LE((at(g.t_via).ee_position - g.ee_position).norm(), 1e-3);
+  // Without the hand the EE at the settle time is the KMP's own, well away from that point.
+  Goal base_only = g;
+  base_only.settle_hand = false;
+  ASSERT_EQ(rr_.set_goal(2.1, base_only, &res), Status::kOk);
+  EXPECT_GT((at(t_settle).ee_position - g.settle_ee_position).norm(), 1e-2);
+  // A non-finite hand point is refused and leaves the reference as it was.
+  const wbl::ReferenceSample before = at(5.0);
+  Goal bad = g;
+  bad.settle_ee_position.x() = std::nan("");
+  EXPECT_EQ(rr_.set_goal(2.2, bad, &res), Status::kInvalidArgument);
+  EXPECT_EQ(at(5.0).ee_position, before.ee_position);
+}
+
 TEST_F(ReactiveTest, ABaseSettleGoalPinsTheBasePoseBeforeTheViaTimeAndGoesWithTheGoal) {
   ASSERT_EQ(rr_.start(0.0, time_truth(0.0).head<3>(), time_truth(0.0).tail<3>()), Status::kOk);
   Goal g;

@@ -349,3 +349,62 @@ TEST_F(Policy, APlaceRequestIsGoalOneAtTheLearnedPlaceTimeWithAFreeVelocity) {
 
 }  // namespace
 }  // namespace wbl::skill
+
+namespace wbl::skill {
+namespace {
+
+TEST_F(Policy, APickAtTheTablesFarSideGoesAroundTheTableAndSettlesWithTheHandAboveTheTarget) {
+  SkillConfig cfg;
+  cfg.obstacles = world::paper_lab();
+  world::BaseRoutePlanner routes;
+  ASSERT_EQ(routes.configure(world::BaseRouteConfig{}), Status::kOk);
+  const Vec3 far(4.108, 0.791, 0.795);  // 9 cm from the far edge: only a base beyond the table reaches it
+  PlannedGoal g;
+  GoalRefusal r;
+  ASSERT_EQ(plan_goal(obs(far, hal::TargetIntent::kPick), ctx(1.0, 1.0), cfg, task(), task().pick_position, mkmp(),
+                      placement(), g, &r, &routes),
+            Status::kOk)
+      << to_string(r);
+  EXPECT_GT(g.goal.base_pose.x(), 4.20);  // beyond the table
+  ASSERT_TRUE(g.routed);
+  EXPECT_EQ(g.route_corners, 2);
+  EXPECT_GT(g.route_length, g.goal.base_pose.head<2>().norm());
+  EXPECT_DOUBLE_EQ(g.goal.base_settle, kBaseSettleLead);
+  EXPECT_DOUBLE_EQ(g.route.tau_end, g.goal.t_via - kBaseSettleLead);
+  EXPECT_DOUBLE_EQ(g.route.tau_begin, ctx(1.0, 1.0).tau_anchor);  // where the anchor pins the T-KMP
+  EXPECT_TRUE(g.goal.settle_hand);
+  EXPECT_EQ(g.goal.settle_ee_position, far + Vec3(0.0, 0.0, kRouteSettleLift));
+  EXPECT_GE(g.route.carry_height, 0.723 + kRouteHandLift);
+  // Without a route planner the same goal has no window (and the straight way would cross the table).
+  PlannedGoal plain;
+  ASSERT_EQ(plan_goal(obs(far, hal::TargetIntent::kPick), ctx(1.0, 1.0), cfg, task(), task().pick_position, mkmp(),
+                      placement(), plain, &r),
+            Status::kOk);
+  EXPECT_EQ(plain.route_corners, 0);
+}
+
+TEST_F(Policy, AGoalThatCannotBeReachedByAnyRouteIsRefusedWithNoRoute) {
+  SkillConfig cfg;
+  cfg.obstacles = world::paper_lab();
+  // A pen of walls around the robot: every pose the far target needs lies outside it.
+  auto add = [&cfg](double x0, double x1, double y0, double y1) {
+    cfg.obstacles.boxes[static_cast<std::size_t>(cfg.obstacles.count++)] =
+        world::Obstacle{x0, x1, y0, y1, 0.5, world::ObstacleKind::kTable};
+  };
+  add(-1.0, 1.2, -1.2, -1.0);
+  add(-1.0, 1.2, 1.0, 1.2);
+  add(-1.0, -0.8, -1.0, 1.0);
+  add(1.0, 1.2, -1.0, 1.0);
+  world::BaseRoutePlanner routes;
+  ASSERT_EQ(routes.configure(world::BaseRouteConfig{}), Status::kOk);
+  PlannedGoal g;
+  GoalRefusal r;
+  EXPECT_EQ(plan_goal(obs(Vec3(4.108, 0.791, 0.795), hal::TargetIntent::kPick), ctx(1.0, 1.0), cfg, task(),
+                      task().pick_position, mkmp(), placement(), g, &r, &routes),
+            Status::kOutOfDomain);
+  EXPECT_EQ(r, GoalRefusal::kUnreachable);
+  EXPECT_EQ(g.placement, world::PlacementReason::kNoRoute) << world::to_string(g.placement);
+}
+
+}  // namespace
+}  // namespace wbl::skill

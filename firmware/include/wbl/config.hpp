@@ -20,6 +20,10 @@ inline constexpr double kControlPeriodS = 1e-3;
 inline constexpr int kHqpLevel1Rows = kTaskDim;            ///< CLIK rows (eq. 5)
 inline constexpr int kHqpLevel2Rows = kBaseDof + kArmDof;  ///< H_b + H_a rows (eq. 7)
 
+// ---- Base routes (wbl::world::BaseRoutePlanner) -----------------------------------------------------------------
+/// Corners of one base route around the tables (one table: at most two, from one side to the opposite side).
+inline constexpr int kBaseRouteCapacity = 2;
+
 // ---- T-KMP: time -> xi = [EE position (3), EE velocity (3), base pose x, y, yaw (3)] ----------------------------
 inline constexpr int kTkmpInputDim = 1;
 inline constexpr int kTkmpOutputDim = 9;

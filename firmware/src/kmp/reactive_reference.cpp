@@ -142,7 +142,9 @@ Status ReactiveReference::set_goal(double t_now, const Goal& goal, GoalResult* r
     const Status ms = mkmp_->predict_mean(goal.ee_position, base, &minfo);
     if (ms != Status::kOk) return ms;
   }
-  if (!std::isfinite(goal.base_settle) || goal.base_settle < 0.0) return Status::kInvalidArgument;
+  if (!std::isfinite(goal.base_settle) || goal.base_settle < 0.0 || !finite3(goal.settle_ee_position)) {
+    return Status::kInvalidArgument;
+  }
   const ViaId old = goal_via_[to_index(goal.id)];
   const ViaId old_settle = settle_via_[to_index(goal.id)];
   // Continuity at t_now, in the same atomic update. The goal's old settle via-point is handled first and the anchor
@@ -219,6 +221,10 @@ Status ReactiveReference::set_goal(double t_now, const Goal& goal, GoalResult* r
       se.via.sigma =
           diag_cov(config_.pass_variance_position, config_.pass_variance_velocity, config_.pass_variance_base);
       se.via.observed = kBaseBits;
+      if (goal.settle_hand) {
+        se.via.mu.segment<3>(tkmp_index::kPos) = goal.settle_ee_position;
+        se.via.observed |= kPosBits;
+      }
     } else {
       se.kind = ViaEditKind::kRemove;
     }

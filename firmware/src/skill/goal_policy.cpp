@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "wbl/index.hpp"
 #include "wbl/world/demonstration_novelty.hpp"
 #include "wbl/world/wall_crossing.hpp"
 
@@ -10,7 +11,8 @@ namespace wbl::skill {
 
 Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, const SkillConfig& config,
                  const TaskKnowledge& task, const Vec3& encoded, const kmp::Mkmp& mkmp, world::BasePlacement& placement,
-                 PlannedGoal& out, GoalRefusal* refusal) noexcept {
+                 PlannedGoal& out, GoalRefusal* refusal, world::BaseRoutePlanner* routes,
+                 world::BasePlacement* pick_placement) noexcept {
   auto refuse = [refusal](Status s, GoalRefusal r) noexcept {
     if (refusal != nullptr) *refusal = r;
     return s;
@@ -110,7 +112,8 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
     return refuse(s, GoalRefusal::kUnreachable);
   };
   world::PlacementResult placed;
-  const Status pst = placement.place(search_from, target, config.obstacles, placed);
+  world::BasePlacement& placer = g.pick && pick_placement != nullptr ? *pick_placement : placement;
+  const Status pst = placer.place(search_from, target, config.obstacles, placed);
   if (pst != Status::kOk) return unreachable(pst, placed.reason);
   const world::Vec2 here = ctx.base_pose.head<2>(), there = placed.pose.head<2>(), goal = target.head<2>();
   if (world::crosses_a_wall(here, there, config.obstacles) || world::crosses_a_wall(there, goal, config.obstacles)) {
@@ -122,8 +125,45 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
   // Only a pick or a place, and only with the time to get there first: a reach is a short, direct approach (its
   // via time is at most kMaxReachLead ahead), and a settle point too soon after now would rush the base.
   const bool settle_goal = g.pick || role == hal::TargetRole::kPlace;
-  if (settle_goal && placed.distance > kBaseSettleMoved && tau_via - ctx.tau_anchor >= kBaseSettleMinLead) {
+  // The way there (base_route.hpp): from the route's origin around the tables the straight line would cross.
+  const BaseVec from_base = ctx.route_from_given ? ctx.route_from_base : ctx.base_pose;
+  world::BaseRoute route;
+  if (routes != nullptr) {
+    const Status rs = routes->plan(from_base.head<2>(), placed.pose.head<2>(), config.obstacles, route);
+    if (rs != Status::kOk) return unreachable(rs, world::PlacementReason::kNoRoute);
+  }
+  if (settle_goal && (placed.distance > kBaseSettleMoved || route.count > 0) &&
+      tau_via - ctx.tau_anchor >= kBaseSettleMinLead) {
     g.goal.base_settle = kBaseSettleLead;
+  }
+  // A goal the base must settle at, or go around a table for, gets a route window: the T-KMP's own base motion
+  // towards a pose this far from the demonstrations swings off the straight way (route_overlay.hpp).
+  if (route.count > 0 || g.goal.base_settle > 0.0) {
+    const double from_tau = ctx.route_from_given ? std::max(ctx.route_from_tau, ctx.tau_anchor) : ctx.tau_anchor;
+    RouteWindow& w = g.route;
+    w.tau_end = g.goal.base_settle > 0.0 ? tau_via - g.goal.base_settle : tau_via - kRouteFinalLead;
+    // The window opens where the T-KMP is pinned: at the update's anchor, or at the pick a place route starts from.
+    w.tau_begin = from_tau;
+    if (!(w.tau_end > w.tau_begin)) return unreachable(Status::kOutOfDomain, world::PlacementReason::kNoRoute);
+    w.goal_base = placed.pose;
+    // The hand ends the route above the target, where the settle via-point holds it (when the goal settles).
+    const Vec3 above = target + Vec3(0.0, 0.0, kRouteSettleLift);
+    if (g.goal.base_settle > 0.0) {
+      g.goal.settle_hand = true;
+      g.goal.settle_ee_position = above;
+    }
+    const double c = std::cos(placed.pose.z()), s = std::sin(placed.pose.z());
+    const double dx = above.x() - placed.pose.x(), dy = above.y() - placed.pose.y();
+    w.goal_hand_offset = Vec3(c * dx + s * dy, -s * dx + c * dy, above.z());
+    w.carry_height = above.z();
+    for (int i = 0; i < config.obstacles.count; ++i) {
+      const world::Obstacle& o = config.obstacles.boxes[to_index(i)];
+      if (o.kind == world::ObstacleKind::kTable) w.carry_height = std::max(w.carry_height, o.top_z + kRouteHandLift);
+    }
+    w.blend = kRouteBlend;
+    g.routed = true;
+    g.route_corners = route.count;
+    g.route_length = route.length;
   }
   out = g;
   return Status::kOk;

@@ -144,6 +144,12 @@ Status Skill::init(const SkillConfig& config, const model::ModelImage& model, km
   pc.hand_rotation = cc.ee_rotation;
   pc.clearance = config.base_clearance;
   if (const Status s = placement_.configure(pc); s != Status::kOk) return fail(InitStage::kPlacement, s);
+  pc.reach.wrist_max -= kPickReachMargin;
+  if (const Status s = pick_placement_.configure(pc); s != Status::kOk) return fail(InitStage::kPlacement, s);
+  world::BaseRouteConfig rc;
+  rc.footprint = config.footprint;
+  rc.clearance = config.base_clearance;
+  if (const Status s = routes_.configure(rc); s != Status::kOk) return fail(InitStage::kPlacement, s);
 
   config_ = config;
   tkmp_ = &tkmp;
@@ -187,6 +193,8 @@ Status Skill::start(const SkillInput& in) noexcept {
   encoded_place_ = config_.grasp ? kNothingEncoded : task_.place_position;
   encoded_place_tau_ = task_.tau_place;
   pending_place_tau_ = -1.0;
+  encoded_pick_base_valid_ = false;
+  for (RouteOverlay& o : overlays_) o.clear();
   have_object_sequence_ = have_place_sequence_ = false;
   counters_ = SkillCounters{};
   started_ = true;
@@ -244,6 +252,9 @@ Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
   if (port_->sample(tau_, ref) != Status::kOk) {
     out.faults.reference_error = true;
     ref.ee_position.setConstant(std::nan(""));  // the controller turns this into its safe command
+  } else {
+    for (RouteOverlay& o : overlays_) (void)o.open(tau_, ref, routes_, config_.obstacles);
+    overlay(tau_, ref);
   }
   out.faults.reference_past_span = tau_ > task_.tau_end;
   const ReferenceSample ref_tau = ref;  // d p / d tau, for the clock
@@ -268,6 +279,7 @@ Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
     ReferenceSample ahead = ref_tau;
     double span = tau_ahead - tau_;
     if (!(span > 0.0) || port_->sample(tau_ahead, ahead) != Status::kOk) span = 0.0;
+    if (span > 0.0) overlay(tau_ahead, ahead);
     const double to_hold = hold_tau_ < ReferenceClock::kNoHold ? hold_tau_ - tau_ : ReferenceClock::kNoHold;
     if (!out.faults.reference_error) {
       last_clock_ = clock_.update(ref_tau, ahead, span, ee_measured_, kControlPeriodS, to_hold);
@@ -279,6 +291,10 @@ Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
   out.holding = gripper_.holding();
   count(out);
   return out.status;
+}
+
+void Skill::overlay(double tau, ReferenceSample& ref) noexcept {
+  for (const RouteOverlay& o : overlays_) o.apply(tau, ref);
 }
 
 void Skill::take_target(const SkillInput& in, SkillOutput& out) noexcept {
@@ -315,10 +331,17 @@ void Skill::apply_target(const hal::TargetObservation& obs, const SkillInput& in
   ctx.holding = gripper_.holding() && place;
   ctx.placed = gripper_.placed();
   ev.tau_anchor = ctx.tau_anchor;
+  // A place point planned while the pick is still ahead: its base route starts where the base stands for the pick.
+  if (place && encoded_pick_base_valid_ && !gripper_.holding() && !gripper_.placed() &&
+      encoded_object_tau_ > ctx.tau_anchor) {
+    ctx.route_from_given = true;
+    ctx.route_from_base = encoded_pick_base_;
+    ctx.route_from_tau = encoded_object_tau_;
+  }
   PlannedGoal plan;
   GoalRefusal refusal = GoalRefusal::kNone;
-  const Status ps =
-      plan_goal(obs, ctx, config_, task_, place ? encoded_place_ : encoded_object_, *mkmp_, placement_, plan, &refusal);
+  const Status ps = plan_goal(obs, ctx, config_, task_, place ? encoded_place_ : encoded_object_, *mkmp_, placement_,
+                              plan, &refusal, &routes_, &pick_placement_);
   ev.goal_id = plan.goal.id;
   ev.pick = plan.pick;
   ev.novelty = plan.novelty;
@@ -336,6 +359,8 @@ void Skill::apply_target(const hal::TargetObservation& obs, const SkillInput& in
   ev.velocity = plan.velocity;
   ev.base_pose = plan.goal.base_pose;
   ev.base_moved = plan.base_moved;
+  ev.route_corners = plan.route_corners;
+  ev.route_length = plan.route_length;
   ev.outside_demos = plan.outside_demos;
   if (plan.changed) {
     ReferenceSample before{}, after{};
@@ -350,6 +375,12 @@ void Skill::apply_target(const hal::TargetObservation& obs, const SkillInput& in
       return;
     }
     ++counters_.updates;
+    RouteOverlay& route = overlays_[place ? 1 : 0];
+    if (plan.routed) {
+      route.arm(plan.route);
+    } else {
+      route.clear();
+    }
     // A reaching skill arrives and stays: the clock comes to rest at a reach's via time until the next goal
     // (reference_clock.hpp); a grasping skill passes a reach at rest and goes on with its task.
     hold_tau_ = (!config_.grasp && !place && !plan.pick) ? plan.goal.t_via : ReferenceClock::kNoHold;
@@ -360,12 +391,18 @@ void Skill::apply_target(const hal::TargetObservation& obs, const SkillInput& in
   }
   if (place) {
     encoded_place_ = ev.target;
-    if (plan.changed) encoded_place_tau_ = plan.goal.t_via;
+    if (plan.changed) {
+      encoded_place_tau_ = plan.goal.t_via;
+      encoded_place_base_ = plan.goal.base_pose;
+    }
     gripper_.set_place_point(ev.target);
   } else {
     encoded_object_ = ev.target;
     if (plan.changed) encoded_object_tau_ = plan.goal.t_via;
     gripper_.set_object_goal(plan.pick, ev.target, encoded_object_tau_);
+    const bool pick_moved = plan.pick && plan.changed;
+    if (pick_moved) encoded_pick_base_ = plan.goal.base_pose;
+    encoded_pick_base_valid_ = plan.pick && (plan.changed || encoded_pick_base_valid_);
     // A pick the skill timed later than the demonstration (the person took the object from the hand, or moved it
     // as the gripper closed) keeps the demonstrated pick-to-place interval: the place via-point moves with it. A
     // pick the person timed keeps the person's schedule.
@@ -373,6 +410,15 @@ void Skill::apply_target(const hal::TargetObservation& obs, const SkillInput& in
     const bool place_known = encoded_place_ != kNothingEncoded;  // no place asked for yet: none to move
     if (plan.pick && plan.changed && obs.via_time == 0 && place_known && place_after > encoded_place_tau_) {
       pending_place_tau_ = place_after;
+    }
+    // The place's base route starts at the pick's pose: the place is planned again when the pick moved and the
+    // place has a route window, or now needs one (the straight way from the new pick pose crosses a table).
+    if (pick_moved && place_known && pending_place_tau_ < 0.0 && encoded_place_tau_ > plan.goal.t_via) {
+      world::BaseRoute r;
+      const bool needs = routes_.plan(encoded_pick_base_.head<2>(), encoded_place_base_.head<2>(), config_.obstacles,
+                                      r) != Status::kOk ||
+                         r.count > 0;
+      if (needs || overlays_[1].armed() || overlays_[1].active()) pending_place_tau_ = encoded_place_tau_;
     }
   }
 }

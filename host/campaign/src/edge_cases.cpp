@@ -1,6 +1,7 @@
 // The edge family: the pick-and-place of the pick family (object at A, place at B, skill defaults), with one named
 // edge case each, cycling through EdgeKind. Reachable ones are expected to pass; the unreachable ones (above the
 // arm's reach, beyond a wall, inside the table, after the learned span) to be refused up front.
+#include <algorithm>
 #include <cmath>
 
 #include "wbl/campaign/generator.hpp"
@@ -84,11 +85,15 @@ void make_edge_case(SplitMix64& rng, int local, const TaskTiming& timing, Campai
       break;
     case EdgeKind::kMoveAfterPlace: {
       const double t = timing.t_place + rng.uniform(kAfterPlaceMin, kAfterPlaceMax);
-      // The skill's shortest reach lead (goal_policy.hpp) no longer fits in the learned span.
-      const bool in_time = rounded(t) + skill::kMinReachLead <= timing.span_end;
-      add_move(out, spec, "table", t, table_top_point(rng, kObjectHeightMin, kObjectHeightMax), in_time);
+      const Vec3 p = table_top_point(rng, kObjectHeightMin, kObjectHeightMax);
+      // The skill's automatic reach lead from the hand at the place point (goal_policy.hpp: the distance at
+      // kAutoReachSpeed, between kMinReachLead and kMaxReachLead) must fit in the learned span; a reach that does
+      // not is refused (a via time past the span end).
+      const double lead = std::min(auto_reach_lead(kPlacePointB, p), skill::kMaxReachLead);
+      const bool in_time = rounded(t) + lead <= timing.span_end;
+      add_move(out, spec, "table", t, p, in_time);
       out.expectation = in_time ? "moved after the place, with time left in the learned span"
-                                : "moved after the place: less than the skill's shortest reach lead left in the span";
+                                : "moved after the place: less than the skill's reach lead left in the span";
       break;
     }
     case EdgeKind::kSameSpotTwice: {

@@ -14,8 +14,10 @@ constexpr double kObjectHeightMin = 0.03, kObjectHeightMax = 0.10;
 
 }  // namespace
 
-/// [s] how long a pick-and-place run lasts: the learned span plus time to settle after the release.
-double pick_run_duration(const TaskTiming& timing) noexcept { return timing.span_end + 1.66; }
+/// [s] how long a pick-and-place run lasts: the learned span, time to settle after the release, and the time the
+/// base needs when the object stands at the table's far side: around the table and back (about 5 m each way at the
+/// base reference's 1 m/s cap, wbl/skill/reference_clock.hpp), which the governed clock adds to the run time.
+double pick_run_duration(const TaskTiming& timing) noexcept { return timing.span_end + 1.66 + 10.0; }
 
 void make_pick_case(SplitMix64& rng, const TaskTiming& timing, CampaignCase& out, ScenarioSpec& spec) {
   const int n_moves = rng.integer(1, 2);

@@ -58,6 +58,10 @@ struct Goal {
   /// via-points only if base_settle is short against the T-KMP kernel length (about one length or less): over a
   /// longer window the KMP falls back towards the demonstration in between.
   double base_settle = 0.0;
+  /// true: the settle via-point also holds the EE at settle_ee_position (EE velocity free), so that the hand too
+  /// comes to the goal from a known point (a base that arrived by a route, route_overlay.hpp, brings the hand there).
+  bool settle_hand = false;
+  Vec3 settle_ee_position = Vec3::Zero();  ///< [m] frame W (settle_hand only)
 };
 
 /// What one set_goal() did (for logs/tests).

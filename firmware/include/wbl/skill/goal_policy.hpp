@@ -34,6 +34,15 @@
 ///  - base settle: for a pick or a place point whose placed base pose lies more than kBaseSettleMoved from the
 ///    M-KMP pose, with its via time at least kBaseSettleMinLead ahead, the base is asked to stand at the placed
 ///    pose from kBaseSettleLead before the via time (Goal::base_settle); reaches never settle;
+///  - base route: when the straight way from where the base comes from (the measured base; for a place point planned
+///    while a pick is still ahead, the pick's placed pose) to the placed pose would cross a table, the base goes
+///    around it (wbl/world/base_route.hpp, at most kBaseRouteCapacity corners; none: refused, kNoRoute). A routed
+///    goal, and any goal that settles, gets a route window (route_overlay.hpp; a straight one when nothing is in
+///    the way) that ends at the goal's settle time (a routed pick or place always settles when its via time leaves
+///    the lead for it; otherwise kRouteFinalLead before the via time), with the hand held kRouteSettleLift above
+///    the target there (the settle via-point holds it, Goal::settle_hand), and opens at the route's origin time,
+///    where the T-KMP is pinned (the update's anchor; for a place route, the pick's via-point); the governed clock
+///    keeps the base within its speed cap when the window is short;
 ///  - how far the target lies outside the demonstrations (eq. 4's M-KMP variance, normalised: 0 on them, 1 where
 ///    they carry no information) is reported with the goal.
 #include <cstdint>
@@ -41,10 +50,12 @@
 #include "wbl/hal/messages.hpp"
 #include "wbl/kmp/kmp.hpp"
 #include "wbl/kmp/reactive_reference.hpp"
+#include "wbl/skill/route_overlay.hpp"
 #include "wbl/skill/skill_config.hpp"
 #include "wbl/status.hpp"
 #include "wbl/types.hpp"
 #include "wbl/world/base_placement.hpp"
+#include "wbl/world/base_route.hpp"
 
 namespace wbl::skill {
 
@@ -74,6 +85,15 @@ inline constexpr double kBaseSettleMoved = 0.15;
 inline constexpr double kBaseSettleLead = 1.5;  ///< [s] reference time (Goal::base_settle)
 /// [s] reference time: a settle is asked for only when the via time is at least this far after the update's anchor
 inline constexpr double kBaseSettleMinLead = 2.0 * kBaseSettleLead;
+
+/// [m] a pick's base pose keeps the target this far inside the reach shell's outer radius (wrist_max): at full
+/// stretch the arm cannot carry the hand on at the demonstrated contact velocity through the grasp
+inline constexpr double kPickReachMargin = 0.03;
+inline constexpr double kRouteFinalLead = 1.0;  ///< [s] reference time: window end before an unsettled via time
+inline constexpr double kRouteHandLift = 0.2;   ///< [m] carried hand height above the highest table top
+inline constexpr double kRouteBlend = 1.0;      ///< [s] reference time: RouteWindow::blend
+/// [m] a routed goal's settle via-point holds the hand this far above the target (Goal::settle_hand)
+inline constexpr double kRouteSettleLift = 0.08;
 
 /// What the demonstrations say about the task (model metadata), in reference time.
 struct TaskKnowledge {
@@ -127,6 +147,11 @@ struct GoalContext {
   BaseVec base_pose = BaseVec::Zero();  ///< [m, m, rad] W, measured base
   bool holding = false;                 ///< the gripper holds the object
   bool placed = false;                  ///< the skill has placed the object (its pick-and-place is done)
+  /// Where a base route starts (base_route.hpp): false: the measured base at tau_anchor; true: the fields below
+  /// (the skill sets them for a place point planned while its pick is still ahead).
+  bool route_from_given = false;
+  BaseVec route_from_base = BaseVec::Zero();  ///< [m, m, rad] W
+  double route_from_tau = 0.0;                ///< [s] reference time
 };
 
 /// A planned goal.
@@ -140,14 +165,22 @@ struct PlannedGoal {
   BaseVec base_preference = BaseVec::Zero();                         ///< the M-KMP pose [m, m, rad] before placement
   world::PlacementReason placement = world::PlacementReason::kNone;  ///< why the target is unreachable
   double base_moved = 0.0;  ///< [m] placement's metric distance from the M-KMP pose
+  bool routed = false;      ///< the base goes around a table: `route` is the window (route_overlay.hpp)
+  RouteWindow route{};
+  int route_corners = 0;      ///< of the route planned from the route's origin
+  double route_length = 0.0;  ///< [m] of that route
 };
 
-/// Plans the goal for `obs` (see the file comment). `encoded` is the point the reference already encodes for the
+/// Plans the goal for `obs` (see the file comment); `routes` (configured) plans base routes, nullptr: none;
+/// `pick_placement` (configured), if given, places the base for picks (a shell kPickReachMargin inside the other:
+/// the hand still moves on at the contact velocity after the via time), nullptr: `placement` does. `encoded` is the point the reference already encodes for the
 /// observation's role. kOk (goal planned or unchanged), or kInvalidArgument / kOutOfDomain / the M-KMP's status
 /// with *refusal set; the goal is not written (for kUnreachable, out.placement, out.base_preference and out.novelty
 /// say why).
 [[nodiscard]] Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, const SkillConfig& config,
                                const TaskKnowledge& task, const Vec3& encoded, const kmp::Mkmp& mkmp,
-                               world::BasePlacement& placement, PlannedGoal& out, GoalRefusal* refusal) noexcept;
+                               world::BasePlacement& placement, PlannedGoal& out, GoalRefusal* refusal,
+                               world::BaseRoutePlanner* routes = nullptr,
+                               world::BasePlacement* pick_placement = nullptr) noexcept;
 
 }  // namespace wbl::skill

@@ -24,6 +24,7 @@
 /// (forward-kinematics) EE position and the odometry base pose; the controller's q* is the measured state.
 ///
 /// No heap, no exceptions. The KMPs are the application's (static storage); the skill binds them at init().
+#include <array>
 #include <cstdint>
 
 #include "wbl/control/controller.hpp"
@@ -36,6 +37,7 @@
 #include "wbl/skill/gripper_policy.hpp"
 #include "wbl/skill/reference_clock.hpp"
 #include "wbl/skill/reference_port.hpp"
+#include "wbl/skill/route_overlay.hpp"
 #include "wbl/skill/skill_config.hpp"
 #include "wbl/status.hpp"
 
@@ -67,6 +69,8 @@ struct GoalEvent {
   BaseVec base_preference = BaseVec::Zero();  ///< the M-KMP pose before placement [m, m, rad] W
   double base_moved = 0.0;  ///< [m] placement's distance from the M-KMP pose (metric of base_placement.hpp)
   double novelty = 0.0;     ///< [0, 1] distance of the target from the demonstrations (normalised eq. 4)
+  int route_corners = 0;      ///< corners of the base route to the via-point's base pose (0: none)
+  double route_length = 0.0;  ///< [m] of that route
   world::PlacementReason placement = world::PlacementReason::kNone;  ///< kUnreachable: why
   bool outside_demos = false;
   Status status = Status::kOk;  ///< kOk = applied (inline) or queued (asynchronous port)
@@ -206,6 +210,10 @@ class Skill {
   kmp::Mkmp* mkmp_ = nullptr;
   kmp::ReactiveReference reference_{};
   world::BasePlacement placement_{};
+  world::BasePlacement pick_placement_{};  ///< the same, kPickReachMargin inside the shell (goal_policy.hpp)
+  world::BaseRoutePlanner routes_{};
+  /// the object goal's and the place goal's base route windows (route_overlay.hpp)
+  std::array<RouteOverlay, 2> overlays_{};
   InlineReference inline_port_{reference_};
   ReferencePort* port_ = &inline_port_;
   control::Controller controller_{};
@@ -218,8 +226,14 @@ class Skill {
   Vec3 ee_measured_ = Vec3::Zero();
   Vec3 encoded_object_ = Vec3::Zero();
   double encoded_object_tau_ = 0.0;  ///< [s] reference time at which the reference passes encoded_object_
+  /// [m, m, rad] W: the placed base pose of the object's pick goal (a place route starts there while the pick is
+  /// ahead); valid while encoded_pick_base_valid_
+  BaseVec encoded_pick_base_ = BaseVec::Zero();
+  bool encoded_pick_base_valid_ = false;
   Vec3 encoded_place_ = Vec3::Zero();
   double encoded_place_tau_ = 0.0;  ///< [s] reference time of the place via-point
+  BaseVec encoded_place_base_ = BaseVec::Zero();  ///< [m, m, rad] W: the place goal's placed base pose
+  void overlay(double tau, ReferenceSample& ref) noexcept;  ///< the route windows on a T-KMP sample at tau
   /// [s] a re-timed pick moved the place: its via-point goes to this reference time on the next tick without a
   /// target (one T-KMP update per tick); < 0 = none pending
   double pending_place_tau_ = -1.0;

@@ -48,6 +48,7 @@ enum class PlacementReason : std::uint8_t {
   kTargetOverBase,       ///< (feasible) the target is over the robot's own footprint (+ self_clearance)
   kFootprintCollision,   ///< (feasible) the footprint is closer than clearance to obstacle `obstacle`
   kBeyondAWall,          ///< the target, or the only clear base pose for it, lies beyond a wall of the room
+  kNoRoute,              ///< no base route with at most kBaseRouteCapacity corners leads to the clear pose in time
 };
 
 [[nodiscard]] constexpr const char* to_string(PlacementReason r) noexcept {
@@ -64,6 +65,7 @@ enum class PlacementReason : std::uint8_t {
     case PlacementReason::kTargetOverBase: return "target over the robot's own base";
     case PlacementReason::kFootprintCollision: return "base footprint too close to an obstacle";
     case PlacementReason::kBeyondAWall: return "target beyond a wall of the room";
+    case PlacementReason::kNoRoute: return "no base route around the obstacles to the target";
   }
   return "unknown";
 }
