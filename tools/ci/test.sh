@@ -11,7 +11,7 @@ times=$(mktemp)
 tier_start=$start
 tier_done() { echo "$1 $(( $(date +%s) - tier_start ))" >>"$times"; tier_start=$(date +%s); }
 print_times() {
-  echo "== tier times (wall, s; the background tier overlaps the ones after native) =="
+  echo "== tier times (wall, s; the background tiers overlap the foreground ones) =="
   while read -r n s; do printf '  %-22s %5d\n' "$n" "$s"; done <"$times"
   printf '  %-22s %5d\n' total $(( $(date +%s) - start ))
   rm -f "$times"
@@ -20,6 +20,32 @@ trap print_times EXIT
 
 tools/ci/install_deps.sh test
 tier_done install-deps
+
+# Background tiers: a tier that needs little of the machine's CPU for much of its time runs beside the others; its
+# log is printed when the foreground tiers are done, and its exit status fails the run like any other tier's.
+#  - 60-fresh-machine needs nothing built here (it copies a git archive of HEAD into a new Debian), and its debootstrap
+#    and package installs wait mostly on the mirror and the disk: it starts now, beside the native build.
+#  - 20-vcan needs only build/ci and spends its time in user-mode Linux system-call round trips (one guest process,
+#    well under two cores): it starts after the native tier.
+# WBL_SERIAL_TIERS=1 runs every tier in order, in the foreground.
+bg_names=() bg_pids=() bg_logs=()
+# start_bg <tier name>: starts tools/ci/tiers/<name>.sh in the background (unless WBL_SERIAL_TIERS=1 or it is absent).
+start_bg() {
+  [ -e "tools/ci/tiers/$1.sh" ] && [ "${WBL_SERIAL_TIERS:-0}" != 1 ] || return 0
+  local log
+  log=$(mktemp)
+  echo "== tier: $1 (background from here, log printed when it ends) =="
+  ( rc=0 s=$(date +%s); bash "tools/ci/tiers/$1.sh" || rc=$?; echo "$1 $(( $(date +%s) - s ))" >>"$times"; exit $rc ) \
+    >"$log" 2>&1 &
+  bg_names+=("$1") bg_pids+=("$!") bg_logs+=("$log")
+}
+# A failing foreground tier ends the run: take the background tiers (and their user-mode Linux, chroot) down too.
+kill_tree() { local c; for c in $(pgrep -P "$1" 2>/dev/null); do kill_tree "$c"; done; kill -TERM "$1" 2>/dev/null; }
+kill_bg() { local p; for p in "${bg_pids[@]}"; do [ -n "$p" ] && kill_tree "$p"; done; return 0; }
+trap 'kill_bg; print_times' EXIT
+is_bg() { local n; for n in "${bg_names[@]}"; do [ "$n" = "$1" ] && return 0; done; return 1; }
+
+start_bg 60-fresh-machine
 
 echo "== tier: native (ci preset) =="
 cmake --preset ci >/dev/null
@@ -34,41 +60,29 @@ cmake --build --preset ci --target check-tidy || lint_rc=1
 tier_done native-lint
 [ $lint_rc -eq 0 ] || { echo "test.sh: check-format or check-tidy failed (output above)" >&2; exit 1; }
 
-# The vcan tier needs only build/ci and spends its time in user-mode Linux system-call round trips (one guest
-# process, well under two cores), so it runs in the background beside the later tiers; its log is printed when it
-# ends and its exit status fails the run like any other tier's. WBL_SERIAL_TIERS=1 runs every tier in order.
-bg_pid="" bg_log="" bg_name=""
-# A failing foreground tier ends the run: take the background tier (and its user-mode Linux) down with it.
-kill_tree() { local c; for c in $(pgrep -P "$1" 2>/dev/null); do kill_tree "$c"; done; kill -TERM "$1" 2>/dev/null; }
-trap 'if [ -n "$bg_pid" ]; then kill_tree "$bg_pid"; fi; print_times' EXIT
-if [ -e tools/ci/tiers/20-vcan.sh ] && [ "${WBL_SERIAL_TIERS:-0}" != 1 ]; then
-  bg_name=20-vcan bg_log=$(mktemp)
-  echo "== tier: $bg_name (background from here, log printed when it ends) =="
-  bg_start=$(date +%s)
-  ( rc=0; bash tools/ci/tiers/20-vcan.sh || rc=$?; echo "$bg_name $(( $(date +%s) - bg_start ))" >>"$times"; exit $rc ) \
-    >"$bg_log" 2>&1 &
-  bg_pid=$!
-fi
+start_bg 20-vcan
 for tier in tools/ci/tiers/*.sh; do
   [ -e "$tier" ] || continue
   name=$(basename "$tier" .sh)
-  [ "$name" = "$bg_name" ] && continue
+  is_bg "$name" && continue
   echo "== tier: $name =="
   bash "$tier"
   tier_done "$name"
 done
-if [ -n "$bg_pid" ]; then
+failed=""
+for i in "${!bg_pids[@]}"; do
   rc=0
   tier_start=$(date +%s)
-  wait "$bg_pid" || rc=$?
-  tier_done "wait-for-$bg_name"
-  bg_pid=""
-  echo "== tier: $bg_name (background) log =="
-  cat "$bg_log"
-  rm -f "$bg_log"
+  wait "${bg_pids[$i]}" || rc=$?
+  tier_done "wait-for-${bg_names[$i]}"
+  bg_pids[$i]=""
+  echo "== tier: ${bg_names[$i]} (background) log =="
+  cat "${bg_logs[$i]}"
+  rm -f "${bg_logs[$i]}"
   if [ "$rc" -ne 0 ]; then
-    echo "test.sh: tier $bg_name failed (exit $rc)" >&2
-    exit "$rc"
+    echo "test.sh: tier ${bg_names[$i]} failed (exit $rc)" >&2
+    failed="$failed ${bg_names[$i]}"
   fi
-fi
+done
+[ -z "$failed" ] || exit 1
 echo "test.sh: all tiers passed in $(( $(date +%s) - start )) s"
