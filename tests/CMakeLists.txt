@@ -38,8 +38,15 @@ wbl_test_sources_flags(wbl_test_support)
 # tests include), compiled once here and used by every wbl_add_gtest() target: parsing GoogleTest and Eigen is a
 # large part of each test file's compile time. Built with the test sources' flags (WBL_TEST_CXX_FLAGS at target
 # level, so the header's own compilation gets them too), as GCC uses a precompiled header only under the same options.
-# WBL_TEST_PCH=OFF builds the tests without it.
-option(WBL_TEST_PCH "Precompile the common test headers (GoogleTest, Eigen) once for all test targets" ON)
+# Default OFF under a ccache launcher: cached objects beat the header there, and a precompiled header (which holds
+# its build tree's paths) would keep ccache from reusing test objects across build trees (it also needs
+# sloppiness=pch_defines,time_macros). WBL_TEST_PCH=OFF builds the tests without it.
+set(_wbl_test_pch_default ON)
+if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
+  set(_wbl_test_pch_default OFF)
+endif()
+option(WBL_TEST_PCH "Precompile the common test headers (GoogleTest, Eigen) once for all test targets"
+       ${_wbl_test_pch_default})
 if(WBL_TEST_PCH)
   add_library(wbl_test_pch OBJECT support/test_pch.cpp)
   target_link_libraries(wbl_test_pch PRIVATE wbl::test_support GTest::gtest wbl::build_options)
