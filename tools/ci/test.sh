@@ -12,8 +12,8 @@ tier_start=$start
 tier_done() { echo "$1 $(( $(date +%s) - tier_start ))" >>"$times"; tier_start=$(date +%s); }
 print_times() {
   echo "== tier times (wall, s; the background tiers overlap the foreground ones) =="
-  while read -r n s; do printf '  %-22s %5d\n' "$n" "$s"; done <"$times"
-  printf '  %-22s %5d\n' total $(( $(date +%s) - start ))
+  while read -r n s; do printf '  %-26s %5d\n' "$n" "$s"; done <"$times"
+  printf '  %-26s %5d\n' total $(( $(date +%s) - start ))
   rm -f "$times"
 }
 trap print_times EXIT
@@ -40,8 +40,8 @@ start_bg() {
   bg_names+=("$1") bg_pids+=("$!") bg_logs+=("$log")
 }
 # A failing foreground tier ends the run: take the background tiers (and their user-mode Linux, chroot) down too.
-kill_tree() { local c; for c in $(pgrep -P "$1" 2>/dev/null); do kill_tree "$c"; done; kill -TERM "$1" 2>/dev/null; }
-kill_bg() { local p; for p in "${bg_pids[@]}"; do [ -n "$p" ] && kill_tree "$p"; done; return 0; }
+kill_tree() { local c; for c in $(pgrep -P "$1" 2>/dev/null); do kill_tree "$c"; done; kill -TERM "$1" 2>/dev/null || true; }
+kill_bg() { local p; for p in "${bg_pids[@]}"; do if [ -n "$p" ]; then kill_tree "$p"; fi; done; }
 trap 'kill_bg; print_times' EXIT
 is_bg() { local n; for n in "${bg_names[@]}"; do [ "$n" = "$1" ] && return 0; done; return 1; }
 
