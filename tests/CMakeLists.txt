@@ -38,15 +38,12 @@ wbl_test_sources_flags(wbl_test_support)
 # tests include), compiled once here and used by every wbl_add_gtest() target: parsing GoogleTest and Eigen is a
 # large part of each test file's compile time. Built with the test sources' flags (WBL_TEST_CXX_FLAGS at target
 # level, so the header's own compilation gets them too), as GCC uses a precompiled header only under the same options.
-# Default OFF under a ccache launcher: cached objects beat the header there, and a precompiled header (which holds
-# its build tree's paths) would keep ccache from reusing test objects across build trees (it also needs
-# sloppiness=pch_defines,time_macros). WBL_TEST_PCH=OFF builds the tests without it.
-set(_wbl_test_pch_default ON)
-if(CMAKE_CXX_COMPILER_LAUNCHER MATCHES "ccache")
-  set(_wbl_test_pch_default OFF)
-endif()
-option(WBL_TEST_PCH "Precompile the common test headers (GoogleTest, Eigen) once for all test targets"
-       ${_wbl_test_pch_default})
+# Off by default; the sanitize preset turns it on. With the header, GCC 12 reports a false -Warray-bounds on a
+# std::string concatenation in a test file built at -O1 (tests/dynamics/dynamic_arm_closed_loop_test.cpp), which
+# -Werror (ci, aarch64) turns into an error; the sanitize preset builds the test sources at -O0, where that
+# warning does not run. Under a ccache launcher leave it off: ccache needs sloppiness=pch_defines,time_macros for
+# it, and the header holds its build tree's paths, so test objects would no longer be shared across build trees.
+option(WBL_TEST_PCH "Precompile the common test headers (GoogleTest, Eigen) once for all test targets" OFF)
 if(WBL_TEST_PCH)
   add_library(wbl_test_pch OBJECT support/test_pch.cpp)
   target_link_libraries(wbl_test_pch PRIVATE wbl::test_support GTest::gtest wbl::build_options)
