@@ -50,13 +50,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_library(wbl_eigen INTERFACE)
 add_library(wbl::eigen ALIAS wbl_eigen)
 target_link_libraries(wbl_eigen INTERFACE Eigen3::Eigen)
-# A target whose precompiled header starts with the hook (property WBL_EIGEN_HOOK_IN_PCH, the test targets:
-# tests/CMakeLists.txt) gets it from there instead: GCC uses a precompiled header only before the first declaration,
-# so the hook's own -include must not come first.
-set(WBL_EIGEN_HOOK ${CMAKE_CURRENT_SOURCE_DIR}/firmware/include/wbl/eigen_hook.hpp)
 target_compile_options(wbl_eigen INTERFACE
-  "$<BUILD_INTERFACE:$<$<NOT:$<BOOL:$<TARGET_PROPERTY:WBL_EIGEN_HOOK_IN_PCH>>>:SHELL:-include ${WBL_EIGEN_HOOK}>>"
-  "$<INSTALL_INTERFACE:SHELL:-include wbl/eigen_hook.hpp>")
+  "SHELL:-include $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/firmware/include/wbl/eigen_hook.hpp>$<INSTALL_INTERFACE:wbl/eigen_hook.hpp>")
 
 add_subdirectory(firmware)
 if(NOT WBL_FIRMWARE_ONLY)

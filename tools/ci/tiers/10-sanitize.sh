@@ -1,10 +1,7 @@
 #!/usr/bin/env bash
 # Tier: the test suite built with AddressSanitizer + UndefinedBehaviorSanitizer (preset `sanitize`:
 # WBL_SANITIZE=address,undefined, -fno-sanitize-recover=all), run with ctest excluding the `slow` and `vcan` labels
-# (tests with those labels are not built either: WBL_SLOW_TESTS=OFF, WBL_VCAN_TESTS=OFF). The code under test is
-# built at -O1 and the test sources themselves at -O0 (WBL_TEST_CXX_FLAGS: instrumented, tests/hqp/hqp_solver_test.cpp
-# takes 106 s of CPU at -O1, 2.5x its plain -O1 compile, and 66 s at -O0), with the test precompiled header
-# (WBL_TEST_PCH, tests/support/test_pch.hpp).
+# (tests with those labels are not built either: WBL_SLOW_TESTS=OFF, WBL_VCAN_TESTS=OFF).
 # Any sanitizer report aborts its test, so the tier fails. Under ASan the alloc guard counts heap calls through the
 # sanitizer's allocator hooks (tests/support/alloc_guard.cpp), so "no allocation" tests stay meaningful.
 set -euo pipefail
