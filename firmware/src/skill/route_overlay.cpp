@@ -62,7 +62,8 @@ bool RouteOverlay::open(double tau, const ReferenceSample& kmp, world::BaseRoute
   n_points_ = 1;
   for (int k = 0; k < route.count; ++k) {
     points_[to_index(n_points_)] = route.corners[to_index(k)];
-    at_[to_index(n_points_)] = at_[to_index(n_points_ - 1)] + (points_[to_index(n_points_)] - points_[to_index(n_points_ - 1)]).norm();
+    at_[to_index(n_points_)] =
+        at_[to_index(n_points_ - 1)] + (points_[to_index(n_points_)] - points_[to_index(n_points_ - 1)]).norm();
     ++n_points_;
   }
   points_[to_index(n_points_)] = goal;

@@ -173,10 +173,10 @@ struct PlannedGoal {
 
 /// Plans the goal for `obs` (see the file comment); `routes` (configured) plans base routes, nullptr: none;
 /// `pick_placement` (configured), if given, places the base for picks (a shell kPickReachMargin inside the other:
-/// the hand still moves on at the contact velocity after the via time), nullptr: `placement` does. `encoded` is the point the reference already encodes for the
-/// observation's role. kOk (goal planned or unchanged), or kInvalidArgument / kOutOfDomain / the M-KMP's status
-/// with *refusal set; the goal is not written (for kUnreachable, out.placement, out.base_preference and out.novelty
-/// say why).
+/// the hand still moves on at the contact velocity after the via time), nullptr: `placement` does. `encoded` is the
+/// point the reference already encodes for the observation's role. kOk (goal planned or unchanged), or kInvalidArgument
+/// / kOutOfDomain / the M-KMP's status with *refusal set; the goal is not written (for kUnreachable, out.placement,
+/// out.base_preference and out.novelty say why).
 [[nodiscard]] Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, const SkillConfig& config,
                                const TaskKnowledge& task, const Vec3& encoded, const kmp::Mkmp& mkmp,
                                world::BasePlacement& placement, PlannedGoal& out, GoalRefusal* refusal,

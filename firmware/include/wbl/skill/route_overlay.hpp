@@ -66,8 +66,8 @@ class RouteOverlay {
   std::array<world::Vec2, kBaseRouteCapacity + 2> points_{};  ///< [m] W: start, corners, goal
   std::array<double, kBaseRouteCapacity + 2> at_{};           ///< [m] path length at each point
   int n_points_ = 0;
-  double yaw_begin_ = 0.0;              ///< [rad] T-KMP yaw at tau_begin
-  double turn_ = 0.0;                   ///< [rad] goal yaw - yaw_begin, wrapped to [-pi, pi]
+  double yaw_begin_ = 0.0;                 ///< [rad] T-KMP yaw at tau_begin
+  double turn_ = 0.0;                      ///< [rad] goal yaw - yaw_begin, wrapped to [-pi, pi]
   Vec3 hand_offset_begin_ = Vec3::Zero();  ///< [m] x, y in the base frame at tau_begin, z in W
 };
 

@@ -67,8 +67,8 @@ struct GoalEvent {
   Vec3 velocity = Vec3::Zero();               ///< [m/s] W run-time EE velocity asked at the via-point (pick)
   BaseVec base_pose = BaseVec::Zero();        ///< the via-point's base pose [m, m, rad] W (placed)
   BaseVec base_preference = BaseVec::Zero();  ///< the M-KMP pose before placement [m, m, rad] W
-  double base_moved = 0.0;  ///< [m] placement's distance from the M-KMP pose (metric of base_placement.hpp)
-  double novelty = 0.0;     ///< [0, 1] distance of the target from the demonstrations (normalised eq. 4)
+  double base_moved = 0.0;    ///< [m] placement's distance from the M-KMP pose (metric of base_placement.hpp)
+  double novelty = 0.0;       ///< [0, 1] distance of the target from the demonstrations (normalised eq. 4)
   int route_corners = 0;      ///< corners of the base route to the via-point's base pose (0: none)
   double route_length = 0.0;  ///< [m] of that route
   world::PlacementReason placement = world::PlacementReason::kNone;  ///< kUnreachable: why
@@ -231,8 +231,8 @@ class Skill {
   BaseVec encoded_pick_base_ = BaseVec::Zero();
   bool encoded_pick_base_valid_ = false;
   Vec3 encoded_place_ = Vec3::Zero();
-  double encoded_place_tau_ = 0.0;  ///< [s] reference time of the place via-point
-  BaseVec encoded_place_base_ = BaseVec::Zero();  ///< [m, m, rad] W: the place goal's placed base pose
+  double encoded_place_tau_ = 0.0;                          ///< [s] reference time of the place via-point
+  BaseVec encoded_place_base_ = BaseVec::Zero();            ///< [m, m, rad] W: the place goal's placed base pose
   void overlay(double tau, ReferenceSample& ref) noexcept;  ///< the route windows on a T-KMP sample at tau
   /// [s] a re-timed pick moved the place: its via-point goes to this reference time on the next tick without a
   /// target (one T-KMP update per tick); < 0 = none pending
