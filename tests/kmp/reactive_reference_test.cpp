@@ -46,6 +46,18 @@ class ReactiveTest : public ::testing::Test {
     return s;
   }
 
+  /// A goal at 8 s off the demonstration, its base placed far from the demonstrated pose, settling 0.6 s before
+  /// (under the fixture's kernel length, 0.8 s).
+  Goal settling_goal() const {
+    Goal g;
+    g.t_via = 8.0;
+    g.ee_position = time_truth(8.0).head<3>() + Eigen::Vector3d(0.1, 0.15, 0.0);
+    g.base_given = true;
+    g.base_pose = time_truth(8.0).tail<3>() + wbl::BaseVec(-0.3, 0.4, -0.5);
+    g.base_settle = 0.6;
+    return g;
+  }
+
   std::unique_ptr<Tkmp> tkmp_ = std::make_unique<Tkmp>();
   std::unique_ptr<Mkmp> mkmp_ = std::make_unique<Mkmp>();
   ReactiveReference rr_;
@@ -195,12 +207,7 @@ TEST_F(ReactiveTest, AllGoalSlotsFitAndTheBufferNeverOverflows) {
 
 TEST_F(ReactiveTest, ASettleWithTheHandAlsoPinsTheEePositionThereAndNotTheVelocity) {
   ASSERT_EQ(rr_.start(0.0, time_truth(0.0).head<3>(), time_truth(0.0).tail<3>()), Status::kOk);
-  Goal g;
-  g.t_via = 8.0;
-  g.ee_position = time_truth(8.0).head<3>() + Eigen::Vector3d(0.1, 0.15, 0.0);
-  g.base_given = true;
-  g.base_pose = time_truth(8.0).tail<3>() + wbl::BaseVec(-0.3, 0.4, -0.5);
-  g.base_settle = 0.6;
+  Goal g = settling_goal();
   g.settle_hand = true;
   g.settle_ee_position = g.ee_position + Eigen::Vector3d(0.0, 0.0, 0.08);
   GoalResult res;
@@ -225,12 +232,7 @@ TEST_F(ReactiveTest, ASettleWithTheHandAlsoPinsTheEePositionThereAndNotTheVeloci
 
 TEST_F(ReactiveTest, ABaseSettleGoalPinsTheBasePoseBeforeTheViaTimeAndGoesWithTheGoal) {
   ASSERT_EQ(rr_.start(0.0, time_truth(0.0).head<3>(), time_truth(0.0).tail<3>()), Status::kOk);
-  Goal g;
-  g.t_via = 8.0;
-  g.ee_position = time_truth(8.0).head<3>() + Eigen::Vector3d(0.1, 0.15, 0.0);
-  g.base_given = true;
-  g.base_pose = time_truth(8.0).tail<3>() + wbl::BaseVec(-0.3, 0.4, -0.5);  // far from the demonstrated pose
-  g.base_settle = 0.6;  // under the fixture's kernel length (0.8 s)
+  Goal g = settling_goal();
   GoalResult res;
   ASSERT_EQ(rr_.set_goal(2.0, g, &res), Status::kOk);
   EXPECT_TRUE(res.settled);

@@ -152,9 +152,7 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
       g.goal.settle_hand = true;
       g.goal.settle_ee_position = above;
     }
-    const double c = std::cos(placed.pose.z()), s = std::sin(placed.pose.z());
-    const double dx = above.x() - placed.pose.x(), dy = above.y() - placed.pose.y();
-    w.goal_hand_offset = Vec3(c * dx + s * dy, -s * dx + c * dy, above.z());
+    w.goal_hand_offset = hand_offset(placed.pose, above);
     w.carry_height = above.z();
     for (int i = 0; i < config.obstacles.count; ++i) {
       const world::Obstacle& o = config.obstacles.boxes[to_index(i)];

@@ -21,13 +21,13 @@ constexpr double kTwoPi = 2.0 * kinematics::panda::kPi;
   return 30.0 * u * u * (1.0 - u) * (1.0 - u);
 }
 
-[[nodiscard]] Vec3 to_base_frame(const BaseVec& b, const Vec3& p) noexcept {
+}  // namespace
+
+Vec3 hand_offset(const BaseVec& b, const Vec3& p) noexcept {
   const double c = std::cos(b.z()), s = std::sin(b.z());
   const double dx = p.x() - b.x(), dy = p.y() - b.y();
   return Vec3(c * dx + s * dy, -s * dx + c * dy, p.z());
 }
-
-}  // namespace
 
 void RouteOverlay::clear() noexcept {
   armed_ = false;
@@ -71,7 +71,7 @@ bool RouteOverlay::open(double tau, const ReferenceSample& kmp, world::BaseRoute
   ++n_points_;
   yaw_begin_ = kmp.base_pose.z();
   turn_ = std::remainder(window_.goal_base.z() - yaw_begin_, kTwoPi);
-  hand_offset_begin_ = to_base_frame(kmp.base_pose, kmp.ee_position);
+  hand_offset_begin_ = hand_offset(kmp.base_pose, kmp.ee_position);
   active_ = true;
   return true;
 }

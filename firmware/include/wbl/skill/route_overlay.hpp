@@ -22,6 +22,10 @@
 
 namespace wbl::skill {
 
+/// [m] `point` (W) in the frame of a base at `base`: x, y rotated into the base frame, z kept in W (the hand offset
+/// a route carries, RouteWindow::goal_hand_offset).
+[[nodiscard]] Vec3 hand_offset(const BaseVec& base, const Vec3& point) noexcept;
+
 /// One route window, as the goal policy asks for it.
 struct RouteWindow {
   double tau_begin = 0.0;               ///< [s] reference time: the window opens
@@ -41,7 +45,6 @@ class RouteOverlay {
   void arm(const RouteWindow& window) noexcept;
   [[nodiscard]] bool armed() const noexcept { return armed_; }
   [[nodiscard]] bool active() const noexcept { return active_; }
-  [[nodiscard]] double tau_begin() const noexcept { return window_.tau_begin; }
 
   /// Opens an armed window once tau reaches tau_begin: `kmp` is the T-KMP sample at that tau, the route is planned
   /// from its base position to the goal's (a straight line when nothing is in the way; no route with at most
