@@ -371,6 +371,7 @@ TEST_F(Policy, APickAtTheTablesFarSideGoesAroundTheTableAndSettlesWithTheHandAbo
   EXPECT_GT(g.route_length, g.goal.base_pose.head<2>().norm());
   EXPECT_DOUBLE_EQ(g.goal.base_settle, kBaseSettleLead);
   EXPECT_DOUBLE_EQ(g.route.tau_end, g.goal.t_via - kBaseSettleLead);
+  EXPECT_DOUBLE_EQ(g.route.tau_hold, g.goal.t_via);  // the base stays at the placed pose until the grasp
   EXPECT_DOUBLE_EQ(g.route.tau_begin, ctx(1.0, 1.0).tau_anchor);  // where the anchor pins the T-KMP
   EXPECT_TRUE(g.goal.settle_hand);
   EXPECT_EQ(g.goal.settle_ee_position, far + Vec3(0.0, 0.0, kRouteSettleLift));

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "wbl/skill/route_overlay.hpp"
+#include "wbl/skill/route_overlay_slot.hpp"
 
 namespace wbl::skill {
 namespace {
@@ -94,6 +94,53 @@ TEST(RouteOverlay, TakesTheBaseAroundTheTableAndMeetsTheKmpAtBothEnds) {
   EXPECT_LT((r.base_pose - goal.base_pose).norm(), 1e-6);
 }
 
+TEST(RouteOverlay, HoldsTheBaseAtTheGoalUntilTheViaTimeThenHandsBackWithoutAStep) {
+  world::BaseRoutePlanner p = planner();
+  RouteOverlay o;
+  RouteWindow w = far_side_window();
+  w.tau_hold = 16.5;  // the goal's via time, 1.5 s after the settle
+  o.arm(w);
+  const ReferenceSample start = kmp_at(BaseVec(2.9, 0.4, 0.0));
+  ASSERT_TRUE(o.open(w.tau_begin, start, p, world::paper_lab()));
+  // A T-KMP whose base swings away from the goal pose between the settle and the via time (the demonstrated base
+  // motion around the goal): the overlay keeps the base on the goal pose, and the hand is the T-KMP's.
+  const ReferenceSample swung = kmp_at(BaseVec(4.2, 0.1, 2.5));
+  ReferenceSample prev{};
+  for (int k = 0; k <= 4000; ++k) {
+    const double tau = w.tau_end - 1.0 + k * 1e-3;  // from the last second of the route to 1.5 s after the hold
+    ReferenceSample r = swung;
+    o.apply(tau, r);
+    if (tau >= w.tau_end - 1e-12 && tau <= w.tau_hold) {
+      EXPECT_LT(std::fabs(r.base_pose.x() - w.goal_base.x()), 1e-12) << tau;
+      EXPECT_LT(std::fabs(r.base_pose.y() - w.goal_base.y()), 1e-12) << tau;
+      EXPECT_LT(std::fabs(std::remainder(r.base_pose.z() - w.goal_base.z(), 2.0 * M_PI)), 1e-12) << tau;
+      EXPECT_EQ(r.ee_position, swung.ee_position) << tau;
+    }
+    if (tau >= w.tau_hold + w.blend) {
+      EXPECT_EQ(r.base_pose, swung.base_pose) << tau;  // handed back
+    }
+    if (k > 0) {
+      EXPECT_LT((r.base_pose - prev.base_pose).norm(), 5e-3) << tau;  // no step
+    }
+    prev = r;
+  }
+}
+
+TEST(RouteOverlay, WithoutAHoldTheBaseHandsBackAtTheSettleTime) {
+  world::BaseRoutePlanner p = planner();
+  RouteOverlay o;
+  const RouteWindow w = far_side_window();  // tau_hold 0: no hold
+  o.arm(w);
+  const ReferenceSample start = kmp_at(BaseVec(2.9, 0.4, 0.0));
+  ASSERT_TRUE(o.open(w.tau_begin, start, p, world::paper_lab()));
+  const ReferenceSample swung = kmp_at(BaseVec(4.2, 0.1, 2.5));
+  for (double tau : {15.0, 15.5, 16.4}) {
+    ReferenceSample r = swung;
+    o.apply(tau, r);
+    EXPECT_EQ(r.base_pose, swung.base_pose) << tau;
+  }
+}
+
 TEST(RouteOverlay, ItsVelocityIsTheRateOfItsPosition) {
   world::BaseRoutePlanner p = planner();
   RouteOverlay o;
@@ -128,6 +175,71 @@ TEST(RouteOverlay, DropsAWindowWithoutARouteAndIgnoresABadOne) {
   EXPECT_FALSE(o.open(5.0, kmp_at(BaseVec(3.8, 0.5, 0.0)), p, world::paper_lab()));
   EXPECT_FALSE(o.armed());
   EXPECT_FALSE(o.active());
+}
+
+}  // namespace
+}  // namespace wbl::skill
+
+namespace wbl::skill {
+namespace {
+
+// The largest per-ms step of the overlaid reference over [from, to] of reference time.
+double largest_step(const RouteOverlaySlot& slot, const ReferenceSample& kmp, double from, double to) {
+  double worst = 0.0;
+  ReferenceSample prev = kmp;
+  slot.apply(from, prev);
+  for (double tau = from + 1e-3; tau <= to; tau += 1e-3) {
+    ReferenceSample r = kmp;
+    slot.apply(tau, r);
+    worst = std::max({worst, (r.base_pose.head<2>() - prev.base_pose.head<2>()).norm(),
+                      (r.ee_position - prev.ee_position).norm()});
+    prev = r;
+  }
+  return worst;
+}
+
+TEST(RouteOverlaySlot, AWindowReplacedOnTheWayFadesOutInsteadOfSteppingTheReference) {
+  world::BaseRoutePlanner p = planner();
+  const world::ObstacleMap map = world::paper_lab();
+  const ReferenceSample start = kmp_at(BaseVec(2.9, 0.4, 0.0));
+  RouteOverlaySlot slot;
+  RouteWindow first = far_side_window();
+  first.tau_hold = 16.5;
+  slot.replace(first.tau_begin, &first, 1.0);
+  ASSERT_TRUE(slot.open(first.tau_begin, start, p, map));
+  // Half-way round the table the person moves the target: a new window from the update's anchor, to another goal.
+  RouteWindow second = far_side_window();
+  second.tau_begin = 10.0;
+  second.tau_end = 18.0;
+  second.goal_base = BaseVec(3.8, -0.9, 1.57);
+  slot.replace(second.tau_begin, &second, 1.0);
+  ASSERT_TRUE(slot.open(second.tau_begin, start, p, map));
+  EXPECT_LT(largest_step(slot, start, 9.0, 19.0), 4e-3);
+  // Without the fade the old window's offset would be a step at the anchor.
+  RouteOverlay plain;
+  plain.arm(second);
+  ASSERT_TRUE(plain.open(second.tau_begin, start, p, map));
+  ReferenceSample before = start, after = start;
+  slot.apply(second.tau_begin - 1e-3, before);
+  plain.apply(second.tau_begin + 1e-3, after);
+  EXPECT_GT((before.base_pose.head<2>() - after.base_pose.head<2>()).norm(), 0.5);
+  EXPECT_EQ(slot.dropped(), 0u);
+}
+
+TEST(RouteOverlaySlot, AWindowClearedOnTheWayFadesOutToTheTkmp) {
+  world::BaseRoutePlanner p = planner();
+  const ReferenceSample start = kmp_at(BaseVec(2.9, 0.4, 0.0));
+  RouteOverlaySlot slot;
+  const RouteWindow w = far_side_window();
+  slot.replace(w.tau_begin, &w, 1.0);
+  ASSERT_TRUE(slot.open(w.tau_begin, start, p, world::paper_lab()));
+  slot.replace(10.0, nullptr, 1.0);  // the new goal needs no window
+  EXPECT_FALSE(slot.armed());
+  EXPECT_LT(largest_step(slot, start, 9.0, 12.0), 4e-3);
+  ReferenceSample r = start;
+  slot.apply(11.0, r);  // faded out: the T-KMP sample
+  EXPECT_EQ(r.base_pose, start.base_pose);
+  EXPECT_EQ(r.ee_position, start.ee_position);
 }
 
 }  // namespace

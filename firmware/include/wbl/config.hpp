@@ -23,6 +23,9 @@ inline constexpr int kHqpLevel2Rows = kBaseDof + kArmDof;  ///< H_b + H_a rows (
 // ---- Base routes (wbl::world::BaseRoutePlanner) -----------------------------------------------------------------
 /// Corners of one base route around the tables (one table: at most two, from one side to the opposite side).
 inline constexpr int kBaseRouteCapacity = 2;
+/// Replaced route windows of one goal still fading out (skill/route_overlay_slot.hpp): updates closer together
+/// than the fade (1 s of reference time) beyond this drop the oldest, with a reference step (counted)
+inline constexpr int kRouteRetiringCapacity = 3;
 
 // ---- T-KMP: time -> xi = [EE position (3), EE velocity (3), base pose x, y, yaw (3)] ----------------------------
 inline constexpr int kTkmpInputDim = 1;

@@ -159,6 +159,7 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
       if (o.kind == world::ObstacleKind::kTable) w.carry_height = std::max(w.carry_height, o.top_z + kRouteHandLift);
     }
     w.blend = kRouteBlend;
+    w.tau_hold = tau_via;
     g.routed = true;
     g.route_corners = route.count;
     g.route_length = route.length;

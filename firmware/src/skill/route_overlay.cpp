@@ -33,13 +33,29 @@ void RouteOverlay::clear() noexcept {
   armed_ = false;
   active_ = false;
   n_points_ = 0;
+  fade_from_ = 0.0;
+  fade_length_ = 0.0;
+}
+
+void RouteOverlay::fade_out(double tau_from, double duration) noexcept {
+  if (!std::isfinite(tau_from) || !std::isfinite(duration) || !(duration > 0.0)) return;
+  fade_from_ = tau_from;
+  fade_length_ = duration;
+}
+
+bool RouteOverlay::acting(double tau) const noexcept {
+  if (!active_) return false;
+  const double end = window_.tau_hold > window_.tau_end ? window_.tau_hold + window_.blend : window_.tau_end;
+  if (!(tau < end)) return false;
+  return !(fade_length_ > 0.0) || tau < fade_from_ + fade_length_;
 }
 
 void RouteOverlay::arm(const RouteWindow& window) noexcept {
   clear();
   const bool finite = std::isfinite(window.tau_begin) && std::isfinite(window.tau_end) &&
                       window.goal_base.allFinite() && window.goal_hand_offset.allFinite() &&
-                      std::isfinite(window.carry_height) && std::isfinite(window.blend) && window.blend >= 0.0;
+                      std::isfinite(window.carry_height) && std::isfinite(window.blend) && window.blend >= 0.0 &&
+                      std::isfinite(window.tau_hold);
   if (!finite || !(window.tau_end > window.tau_begin)) return;
   window_ = window;
   window_.blend = std::min(window.blend, 0.5 * (window.tau_end - window.tau_begin));
@@ -94,20 +110,44 @@ RouteOverlay::Pose RouteOverlay::route_at(double tau) const noexcept {
 }
 
 void RouteOverlay::apply(double tau, ReferenceSample& ref) const noexcept {
-  if (!active_ || !(tau > window_.tau_begin) || !(tau < window_.tau_end)) return;
-  // Blend weight: up over the first `blend`, down over the last (the minimum-jerk scaling as the weight).
-  double w = 1.0, w_rate = 0.0;
+  if (!active_ || !(tau > window_.tau_begin)) return;
+  // Fade-out factor (fade_out()) and its rate: 1 and 0 without one.
+  double fade = 1.0, fade_rate = 0.0;
+  if (fade_length_ > 0.0 && tau > fade_from_) {
+    const double u = (tau - fade_from_) / fade_length_;
+    if (!(u < 1.0)) return;
+    fade = 1.0 - scaling(u);
+    fade_rate = -scaling_rate(u) / fade_length_;
+  }
   const double b = window_.blend;
+  const bool hold = window_.tau_hold > window_.tau_end;
+  if (!(tau < window_.tau_end)) {
+    // The base hold at the goal's pose, then its blend back to the T-KMP over `blend` after tau_hold.
+    if (!hold || !(tau < window_.tau_hold + b)) return;
+    const double w = (tau > window_.tau_hold && b > 0.0 ? scaling((window_.tau_hold + b - tau) / b) : 1.0) * fade;
+    BaseVec base = window_.goal_base;
+    base.z() = ref.base_pose.z() + std::remainder(base.z() - ref.base_pose.z(), kTwoPi);
+    ref.base_pose = (1.0 - w) * ref.base_pose + w * base;
+    return;
+  }
+  // Blend weight: up over the first `blend`, down over the last (the minimum-jerk scaling as the weight). A held
+  // base does not blend down: it stays on the route's end.
+  double w = 1.0, w_rate = 0.0, w_base = 1.0;
   if (b > 0.0) {
     const double up = (tau - window_.tau_begin) / b, down = (window_.tau_end - tau) / b;
     if (up < 1.0 && up <= down) {
       w = scaling(up);
       w_rate = scaling_rate(up) / b;
+      w_base = w;
     } else if (down < 1.0) {
       w = scaling(down);
       w_rate = -scaling_rate(down) / b;
+      w_base = hold ? 1.0 : w;
     }
   }
+  w_rate = w_rate * fade + w * fade_rate;
+  w *= fade;
+  w_base *= fade;
   // The route's pose and its rate (central difference inside the window).
   const double h = std::min({1e-3, tau - window_.tau_begin, window_.tau_end - tau});
   const Pose now = route_at(tau), before = route_at(tau - h), after = route_at(tau + h);
@@ -118,7 +158,7 @@ void RouteOverlay::apply(double tau, ReferenceSample& ref) const noexcept {
   const Vec3 hand_kmp = ref.ee_position;
   ref.ee_position = (1.0 - w) * hand_kmp + w * now.hand;
   ref.ee_velocity = (1.0 - w) * ref.ee_velocity + w * hand_rate + w_rate * (now.hand - hand_kmp);
-  ref.base_pose = (1.0 - w) * ref.base_pose + w * base;
+  ref.base_pose = (1.0 - w_base) * ref.base_pose + w_base * base;
 }
 
 }  // namespace wbl::skill

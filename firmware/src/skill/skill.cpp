@@ -143,6 +143,7 @@ Status Skill::init(const SkillConfig& config, const model::ModelImage& model, km
   pc.mount = config.mount;
   pc.hand_rotation = cc.ee_rotation;
   pc.clearance = config.base_clearance;
+  pc.reach.cone = kPlacementCone;
   if (const Status s = placement_.configure(pc); s != Status::kOk) return fail(InitStage::kPlacement, s);
   pc.reach.wrist_max -= kPickReachMargin;
   if (const Status s = pick_placement_.configure(pc); s != Status::kOk) return fail(InitStage::kPlacement, s);
@@ -194,7 +195,7 @@ Status Skill::start(const SkillInput& in) noexcept {
   encoded_place_tau_ = task_.tau_place;
   pending_place_tau_ = -1.0;
   encoded_pick_base_valid_ = false;
-  for (RouteOverlay& o : overlays_) o.clear();
+  for (RouteOverlaySlot& o : overlays_) o.clear();
   have_object_sequence_ = have_place_sequence_ = false;
   counters_ = SkillCounters{};
   started_ = true;
@@ -253,7 +254,7 @@ Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
     out.faults.reference_error = true;
     ref.ee_position.setConstant(std::nan(""));  // the controller turns this into its safe command
   } else {
-    for (RouteOverlay& o : overlays_) (void)o.open(tau_, ref, routes_, config_.obstacles);
+    for (RouteOverlaySlot& o : overlays_) (void)o.open(tau_, ref, routes_, config_.obstacles);
     overlay(tau_, ref);
   }
   out.faults.reference_past_span = tau_ > task_.tau_end;
@@ -294,7 +295,7 @@ Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
 }
 
 void Skill::overlay(double tau, ReferenceSample& ref) noexcept {
-  for (const RouteOverlay& o : overlays_) o.apply(tau, ref);
+  for (const RouteOverlaySlot& o : overlays_) o.apply(tau, ref);
 }
 
 void Skill::take_target(const SkillInput& in, SkillOutput& out) noexcept {
@@ -375,12 +376,8 @@ void Skill::apply_target(const hal::TargetObservation& obs, const SkillInput& in
       return;
     }
     ++counters_.updates;
-    RouteOverlay& route = overlays_[place ? 1 : 0];
-    if (plan.routed) {
-      route.arm(plan.route);
-    } else {
-      route.clear();
-    }
+    // The window this goal had fades out from the anchor (the T-KMP is pinned there, not the overlay).
+    overlays_[place ? 1 : 0].replace(ctx.tau_anchor, plan.routed ? &plan.route : nullptr, kRouteBlend);
     // A reaching skill arrives and stays: the clock comes to rest at a reach's via time until the next goal
     // (reference_clock.hpp); a grasping skill passes a reach at rest and goes on with its task.
     hold_tau_ = (!config_.grasp && !place && !plan.pick) ? plan.goal.t_via : ReferenceClock::kNoHold;

@@ -89,6 +89,11 @@ inline constexpr double kBaseSettleMinLead = 2.0 * kBaseSettleLead;
 /// [m] a pick's base pose keeps the target this far inside the reach shell's outer radius (wrist_max): at full
 /// stretch the arm cannot carry the hand on at the demonstrated contact velocity through the grasp
 inline constexpr double kPickReachMargin = 0.03;
+/// [rad] the base is placed with the target at most this far off the arm's forward direction (the shell accepts
+/// +-90 deg, world/arm_reach.hpp): at the cone's edge joint 1 stands near +-90 deg, and the next target's approach
+/// winds the arm into its joint 5/6 limits, where the velocity-level hierarchy holds it (a strict level 1 cannot
+/// leave a limit that blocks it)
+inline constexpr double kPlacementCone = 1.0471975511965976;  // 60 deg
 inline constexpr double kRouteFinalLead = 1.0;  ///< [s] reference time: window end before an unsettled via time
 inline constexpr double kRouteHandLift = 0.2;   ///< [m] carried hand height above the highest table top
 inline constexpr double kRouteBlend = 1.0;      ///< [s] reference time: RouteWindow::blend

@@ -11,8 +11,9 @@
 /// at a carry height over the tables. At both ends the overlay blends with the T-KMP over `blend` of reference
 /// time (the same time scaling as weight, its rate in the velocity), and it meets the T-KMP where the T-KMP is
 /// pinned: the route starts at the T-KMP's base pose at tau_begin (captured when the window opens) and ends at the
-/// goal's base pose, which the goal's settle via-point holds at tau_end. Outside the window, or without a route,
-/// the T-KMP sample passes unchanged.
+/// goal's base pose, which the goal's settle via-point holds at tau_end. From there the base may be held at the goal's
+/// pose until the goal's via time (RouteWindow::tau_hold), the hand following the T-KMP. Outside the window, or
+/// without a route, the T-KMP sample passes unchanged.
 #include <array>
 
 #include "wbl/config.hpp"
@@ -35,6 +36,11 @@ struct RouteWindow {
   Vec3 goal_hand_offset = Vec3::Zero();
   double carry_height = 0.0;  ///< [m] W: lowest hand height while carried (over the highest table top)
   double blend = 1.0;         ///< [s] reference time of each end's blend (at most half the window)
+  /// [s] reference time: after tau_end the base stays at goal_base until tau_hold (the goal's via time), then
+  /// blends back to the T-KMP over `blend`. Between its settle and via via-points the T-KMP's base follows the
+  /// demonstrated base motion around the goal, which swings off a pose the placement moved (kBaseSettleMoved);
+  /// the arm then makes the last approach at full stretch. tau_hold <= tau_end: no hold.
+  double tau_hold = 0.0;
 };
 
 class RouteOverlay {
@@ -56,6 +62,13 @@ class RouteOverlay {
   /// The reference at tau: `ref` (the T-KMP sample, d p / d tau velocities) overlaid inside an active window.
   void apply(double tau, ReferenceSample& ref) const noexcept;
 
+  /// From tau_from on, the overlay's weight falls to 0 over `duration` of reference time (the minimum-jerk scaling;
+  /// route_overlay_slot.hpp retires a replaced window this way). Ignored unless both finite and duration > 0.
+  void fade_out(double tau_from, double duration) noexcept;
+  /// True while apply() can still change a sample at some tau >= `tau`: active, before the window's (or hold's)
+  /// end, and not yet faded out.
+  [[nodiscard]] bool acting(double tau) const noexcept;
+
  private:
   struct Pose {
     BaseVec base = BaseVec::Zero();
@@ -72,6 +85,8 @@ class RouteOverlay {
   double yaw_begin_ = 0.0;                 ///< [rad] T-KMP yaw at tau_begin
   double turn_ = 0.0;                      ///< [rad] goal yaw - yaw_begin, wrapped to [-pi, pi]
   Vec3 hand_offset_begin_ = Vec3::Zero();  ///< [m] x, y in the base frame at tau_begin, z in W
+  double fade_from_ = 0.0;                 ///< [s] reference time the fade-out starts (fade_out())
+  double fade_length_ = 0.0;               ///< [s] 0: no fade-out
 };
 
 }  // namespace wbl::skill

@@ -37,7 +37,7 @@
 #include "wbl/skill/gripper_policy.hpp"
 #include "wbl/skill/reference_clock.hpp"
 #include "wbl/skill/reference_port.hpp"
-#include "wbl/skill/route_overlay.hpp"
+#include "wbl/skill/route_overlay_slot.hpp"
 #include "wbl/skill/skill_config.hpp"
 #include "wbl/status.hpp"
 
@@ -213,7 +213,7 @@ class Skill {
   world::BasePlacement pick_placement_{};  ///< the same, kPickReachMargin inside the shell (goal_policy.hpp)
   world::BaseRoutePlanner routes_{};
   /// the object goal's and the place goal's base route windows (route_overlay.hpp)
-  std::array<RouteOverlay, 2> overlays_{};
+  std::array<RouteOverlaySlot, 2> overlays_{};
   InlineReference inline_port_{reference_};
   ReferencePort* port_ = &inline_port_;
   control::Controller controller_{};
