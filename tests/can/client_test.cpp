@@ -163,6 +163,88 @@ TEST(GatewayClient, CyclicPathDoesNotAllocate) {
   EXPECT_EQ(g.eigen_violations(), 0u);
 }
 
+// ---- Lock-step: each command is answered by its own gateway step --------------------------------------------------
+namespace {
+/// The controller's end of a lock-step link whose gateway takes its turn only while the controller waits (one CPU,
+/// as under user-mode Linux: the gateway process runs when the controller blocks). A turn handles every frame
+/// queued at the gateway and steps its plant once, as the emulator does (wbl gateway --lockstep).
+struct TurnTakingLink final : sc::CanTransport {
+  sc::MemoryEndpoint& controller;
+  sc::MemoryEndpoint& gateway_end;
+  wbl::test::PlantGateway& gw;
+  const sc::ManualClock& clock;
+  int turns = 0;  // gateway steps
+  int waits = 0;  // wait_readable calls by the controller
+  TurnTakingLink(sc::MemoryEndpoint& c, sc::MemoryEndpoint& g, wbl::test::PlantGateway& plant,
+                 const sc::ManualClock& clk)
+      : controller(c), gateway_end(g), gw(plant), clock(clk) {}
+  Status send(const p::CanFrame& f) noexcept override { return controller.send(f); }
+  Status receive(sc::RxFrame* out, std::size_t cap, std::size_t& n) noexcept override {
+    return controller.receive(out, cap, n);
+  }
+  Status wait_readable(std::uint32_t) noexcept override {
+    ++waits;
+    if (controller.pending() == 0 && gateway_end.pending() > 0) turn();
+    return controller.pending() > 0 ? Status::kOk : Status::kTimeout;
+  }
+  const sc::TransportStats& stats() const noexcept override { return controller.stats(); }
+  void turn() {
+    gw.tick(clock.now_us());
+    ++turns;
+  }
+  /// The state at the current (simulated) time, outside a step: the emulator's start-up state and its re-sends
+  /// while no command comes (the echo is that of the last accepted command, 0 before any).
+  void resend_state() {
+    p::CanFrame f{};
+    if (gw.node.make_base_odom(gw.base, f) == Status::kOk) (void)gateway_end.send(f);
+    if (gw.node.make_arm_state(gw.arm, f) == Status::kOk) (void)gateway_end.send(f);
+  }
+};
+}  // namespace
+
+TEST(GatewayClient, LockStepWaitsForTheStepThatAnswersEachCommandWhenTheGatewayStartedLateAndResendsItsState) {
+  sc::MemoryBus bus;
+  sc::ManualClock clock;
+  wbl::test::PlantGateway gw;
+  gw.init(bus.endpoint(1));
+  TurnTakingLink link(bus.endpoint(0), bus.endpoint(1), gw, clock);
+  sc::GatewayClient client{link, clock};
+  sc::GatewayClientConfig cfg{};
+  cfg.lockstep = true;
+  cfg.lockstep_wait_us = 100'000;  // 5 wait slices
+  ASSERT_EQ(client.configure(cfg), Status::kOk);
+  ASSERT_EQ(client.start(), Status::kOk);
+  bus.endpoint(1).clear();  // the gateway bound its socket after the controller's CLEAR and first heartbeat
+  link.resend_state();      // its start-up state: what the controller waits for before its first tick
+  wbl::hal::ArmState a{};
+  wbl::hal::BaseState b{};
+  ASSERT_EQ(client.read(b), Status::kOk);
+  ASSERT_EQ(client.read(a), Status::kOk);
+  wbl::hal::ArmCommand arm_cmd{};
+  arm_cmd.q = kReady;
+  wbl::hal::BaseCommand base_cmd{};
+  constexpr int kTicks = 300;  // past the 8-bit counter's wrap
+  for (int i = 0; i < kTicks; ++i) {
+    ASSERT_EQ(client.read(b), Status::kOk) << i;
+    ASSERT_EQ(client.read(a), Status::kOk) << i;
+    // The state this tick computes from is the one after the gateway stepped on every earlier command.
+    ASSERT_EQ(gw.node.stats().arm_cmds, static_cast<std::uint32_t>(i)) << i;
+    ASSERT_EQ(link.turns, i) << "one gateway step per command, tick " << i;
+    arm_cmd.q[0] = kReady[0] + 1e-4 * i;
+    (void)client.write(base_cmd);
+    (void)client.write(arm_cmd);
+    if (i == 0) link.resend_state();  // an idle re-send crossing the first command on the bus
+    clock.advance(1000);
+  }
+  link.turn();  // the gateway takes the last command
+  EXPECT_EQ(link.turns, kTicks);
+  EXPECT_EQ(gw.node.stats().arm_cmds, static_cast<std::uint32_t>(kTicks));
+  EXPECT_EQ(gw.node.stats().lost, 0u);
+  EXPECT_EQ(client.stats().lockstep_timeouts, 0u);
+  EXPECT_EQ(link.waits, kTicks - 1) << "each command after the first answered on the gateway's first turn";
+  EXPECT_FALSE(client.stop_required()) << client.faults();
+}
+
 // ---- Spoofing: a second sender on the gateway's state IDs -----------------------------------------------------------
 namespace {
 /// A node on the bus that listens to the gateway's ARM_STATE and sends its own with the next counter first.

@@ -35,6 +35,11 @@ fail=0
 [ $run_rc -le 1 ] || { echo "FAIL: wbl run --hal socketcan exited $run_rc"; fail=1; }
 [ $gw_rc -eq 0 ] || { echo "FAIL: wbl gateway exited $gw_rc"; fail=1; }
 grep -q "^steps = 1500$" "$work/gateway.txt" || { echo "FAIL: the gateway did not execute 1500 steps"; fail=1; }
+# Lock-step: one plant step per command the runner sent (two commands in one gateway step = a tick computed from a
+# state that did not answer its previous command).
+sent=$(grep -oE "sent [0-9]+ ARM_CMD" "$work/run.txt" | grep -oE "[0-9]+")
+grep -q "^arm_cmds = ${sent:-none}$" "$work/gateway.txt" && grep -q "^steps = ${sent:-none}$" "$work/gateway.txt" ||
+  { echo "FAIL: wbl run sent ${sent:-no} ARM_CMD, the gateway accepted and stepped on a different number"; fail=1; }
 grep -q "^corrupt = 0$" "$work/gateway.txt" || { echo "FAIL: corrupt frames at the gateway"; fail=1; }
 for f in log.csv log.mcap replay.html; do  # the run's report, also over CAN
   [ -s "$work/run/$f" ] || { echo "FAIL: wbl run --hal socketcan wrote no $f"; fail=1; }

@@ -70,9 +70,10 @@ TEST(RobotRun, LockStepOverTheGatewayProtocolReachesTheSameTargetsAndGraspsAtThe
 
   EXPECT_EQ(run->link_faults(), protocol::link_fault::kOperator) << "only the end-of-run stop";
   EXPECT_EQ(run->tick_stats().hal_read_errors, 0);
-  // Every command stepped the plant once (the last one may meet the end-of-run STOP in the same cycle).
-  EXPECT_GE(plant.steps + 1, static_cast<std::uint64_t>(run->tick_stats().ticks));
-  EXPECT_LE(plant.steps, static_cast<std::uint64_t>(run->tick_stats().ticks));
+  // Lock-step: every command stepped the plant exactly once (the last one with the end-of-run STOP behind it).
+  EXPECT_EQ(plant.steps, static_cast<std::uint64_t>(run->tick_stats().ticks));
+  EXPECT_EQ(plant.gateway.arm_cmds, static_cast<std::uint32_t>(run->tick_stats().ticks));
+  EXPECT_EQ(run->client().stats().lockstep_timeouts, 0u);
   EXPECT_EQ(plant.mode, protocol::GatewayMode::kLatched) << "the run ends with the operator stop";
   // The same targets: each move's verdict and closest approach. The controller sees the state through the wire's
   // fixed point (q 1e-6 rad, dq 1e-3 rad/s), so the loop differs slightly from the in-process one.

@@ -162,13 +162,12 @@ Status GatewayClient::read(ArmState& out) noexcept {
     std::uint32_t waited = 0;
     constexpr std::uint32_t kSlice = 20'000;
     drain(clock_.now_us());
-    while (!(have_arm_ && arm_msg_.cmd_echo == arm_counter_ - 1) && waited < cfg_.lockstep_wait_us &&
-           !monitor_.stop_required()) {
+    while (!lockstep_answered() && waited < cfg_.lockstep_wait_us && !monitor_.stop_required()) {
       (void)bus_.wait_readable(kSlice);
       waited += kSlice;  // upper bound: wait_readable returns early when a frame arrives
       drain(clock_.now_us());
     }
-    if (!(have_arm_ && arm_msg_.cmd_echo == static_cast<std::uint8_t>(arm_counter_ - 1))) ++stats_.lockstep_timeouts;
+    if (!lockstep_answered()) ++stats_.lockstep_timeouts;
   }
   (void)poll();
   out = ArmState{};
@@ -182,6 +181,11 @@ Status GatewayClient::read(ArmState& out) noexcept {
   const Status st = stream_status(lf::kArmTimeout, lf::kArmCorrupt);
   out.valid = (st == Status::kOk && arm_msg_.valid) ? 1 : 0;
   return st;
+}
+
+bool GatewayClient::lockstep_answered() const noexcept {
+  // uint8_t arithmetic: after 256 commands the counter wraps to 0 and the answer echoes 255.
+  return have_arm_ && arm_msg_.cmd_echo == static_cast<std::uint8_t>(arm_counter_ - 1u);
 }
 
 Status GatewayClient::read(BaseState& out) noexcept {
@@ -227,6 +231,13 @@ bool finite_all(const ArmArray& a) noexcept {
 Status GatewayClient::write(const ArmCommand& cmd) noexcept {
   if (!configured_) return Status::kNotInitialized;
   const TimeUs now = clock_.now_us();
+  if (cfg_.lockstep && !arm_sent_any_ && have_arm_) {
+    // The gateway echoes its last accepted counter in every ARM_STATE, also in those it sends before our first
+    // command (0 after its reset, or the previous session's last counter). Starting one past that echo makes the
+    // state that answers our first command the first one that echoes it: a state the gateway sent before the
+    // command (its start-up state, its idle re-sends, still queued or in flight) can never pass for the answer.
+    arm_counter_ = static_cast<std::uint8_t>(arm_msg_.cmd_echo + 1u);
+  }
   p::ArmCommandMsg m{};
   m.counter = arm_counter_;
   m.gripper = cmd.gripper != 0;  // also in the safe state: holding an object is safer than dropping it

@@ -23,7 +23,8 @@ struct GatewayClientConfig {
   bool clear_on_start = true;  ///< start() sends CLEAR (the operator starting a session is the explicit clear)
   /// Lock-step (simulated time, CI under user-mode Linux): read(ArmState&) waits, up to lockstep_wait_us of wall
   /// time, for the ARM_STATE that echoes the last ARM_CMD, so the gateway emulator and the controller advance tick by
-  /// tick regardless of OS latency.
+  /// tick regardless of OS latency. The first ARM_CMD after start() carries the counter one past the echo of the
+  /// last state received before it (read a state first), so no state sent before that command can answer it.
   bool lockstep = false;
   std::uint32_t lockstep_wait_us = 2'000'000;
   std::uint8_t max_rx_batches = 8;  ///< receive calls per poll (x kRxBatch frames)
@@ -91,6 +92,8 @@ class GatewayClient final : public hal::BaseIo, public hal::ArmIo {
   Status send(const protocol::CanFrame& f, TimeUs now) noexcept;
   void safety(TimeUs now) noexcept;
   Status stream_status(std::uint16_t timeout_bit, std::uint16_t corrupt_bit) const noexcept;
+  /// Lock-step: the last received ARM_STATE echoes the last ARM_CMD sent.
+  [[nodiscard]] bool lockstep_answered() const noexcept;
 
   CanTransport& bus_;
   const hal::Clock& clock_;
