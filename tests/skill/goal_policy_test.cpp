@@ -409,3 +409,51 @@ TEST_F(Policy, AGoalThatCannotBeReachedByAnyRouteIsRefusedWithNoRoute) {
 
 }  // namespace
 }  // namespace wbl::skill
+
+namespace wbl::skill {
+namespace {
+
+TEST_F(Policy, AReachThatTurnsTheBaseCarriesTheHandInTheBasesFrameToTheViaPointAtRest) {
+  SkillConfig cfg;
+  cfg.grasp = false;
+  world::BaseRoutePlanner routes;
+  ASSERT_EQ(routes.configure(world::BaseRouteConfig{}), Status::kOk);
+  const Vec3 behind(-0.9, 0.3, 0.8);  // behind the robot at the origin: the base turns about pi
+  PlannedGoal g;
+  GoalRefusal r;
+  ASSERT_EQ(plan_goal(obs(behind, hal::TargetIntent::kReach), ctx(1.0, 1.0), cfg, task(), task().pick_position,
+                      mkmp(), placement(), g, &r, &routes),
+            Status::kOk)
+      << to_string(r);
+  ASSERT_TRUE(g.routed);
+  EXPECT_DOUBLE_EQ(g.route.tau_begin, ctx(1.0, 1.0).tau_anchor);
+  EXPECT_DOUBLE_EQ(g.route.tau_end, g.goal.t_via);  // the route ends on the via-point, where the T-KMP is pinned
+  EXPECT_EQ(g.route.blend, 0.0);
+  EXPECT_LE(g.route.tau_hold, g.route.tau_end);  // no hold: the reaching skill's clock rests at the via time
+  EXPECT_LT((g.route.goal_hand_offset - hand_offset(g.goal.base_pose, behind)).norm(), 1e-12);
+  EXPECT_FALSE(g.goal.settle_hand);
+  EXPECT_EQ(g.goal.base_settle, 0.0);
+}
+
+TEST_F(Policy, AReachTheBaseServesFromWhereItStandsHasNoWindow) {
+  SkillConfig cfg;
+  cfg.grasp = false;
+  world::BaseRoutePlanner routes;
+  ASSERT_EQ(routes.configure(world::BaseRouteConfig{}), Status::kOk);
+  GoalContext c = ctx(1.0, 1.0);
+  const Vec3 target(2.2, 0.6, 1.0);
+  PlannedGoal probe;
+  GoalRefusal r;
+  ASSERT_EQ(plan_goal(obs(target, hal::TargetIntent::kReach), c, cfg, task(), task().pick_position, mkmp(),
+                      placement(), probe, &r, &routes),
+            Status::kOk);
+  c.base_pose = probe.goal.base_pose;  // the base already stands where the placement puts it
+  PlannedGoal g;
+  ASSERT_EQ(plan_goal(obs(target, hal::TargetIntent::kReach), c, cfg, task(), task().pick_position, mkmp(),
+                      placement(), g, &r, &routes),
+            Status::kOk);
+  EXPECT_FALSE(g.routed);
+}
+
+}  // namespace
+}  // namespace wbl::skill

@@ -113,7 +113,7 @@ TEST(RouteOverlay, HoldsTheBaseAtTheGoalUntilTheViaTimeThenHandsBackWithoutAStep
     if (tau >= w.tau_end - 1e-12 && tau <= w.tau_hold) {
       EXPECT_LT(std::fabs(r.base_pose.x() - w.goal_base.x()), 1e-12) << tau;
       EXPECT_LT(std::fabs(r.base_pose.y() - w.goal_base.y()), 1e-12) << tau;
-      EXPECT_LT(std::fabs(std::remainder(r.base_pose.z() - w.goal_base.z(), 2.0 * M_PI)), 1e-12) << tau;
+      EXPECT_LT(std::fabs(std::remainder(r.base_pose.z() - w.goal_base.z(), 2.0 * 3.141592653589793)), 1e-12) << tau;
       EXPECT_EQ(r.ee_position, swung.ee_position) << tau;
     }
     if (tau >= w.tau_hold + w.blend) {

@@ -4,10 +4,21 @@
 #include <cmath>
 
 #include "wbl/index.hpp"
+#include "wbl/kinematics/panda.hpp"
 #include "wbl/world/demonstration_novelty.hpp"
 #include "wbl/world/wall_crossing.hpp"
 
 namespace wbl::skill {
+namespace {
+
+/// [m] the base placement's metric (base_placement.hpp, its default yaw weight) between two base poses.
+[[nodiscard]] double base_distance(const BaseVec& a, const BaseVec& b) noexcept {
+  const double yaw =
+      world::BasePlacementConfig{}.yaw_weight * std::remainder(a.z() - b.z(), 2.0 * kinematics::panda::kPi);
+  return std::sqrt((a.x() - b.x()) * (a.x() - b.x()) + (a.y() - b.y()) * (a.y() - b.y()) + yaw * yaw);
+}
+
+}  // namespace
 
 Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, const SkillConfig& config,
                  const TaskKnowledge& task, const Vec3& encoded, const kmp::Mkmp& mkmp, world::BasePlacement& placement,
@@ -136,30 +147,47 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
       tau_via - ctx.tau_anchor >= kBaseSettleMinLead) {
     g.goal.base_settle = kBaseSettleLead;
   }
+  // A reach whose base turns or moves far from where it stands: the T-KMP's EE and base channels, adapted to
+  // their via-points separately, reach them on different schedules (the base overtakes the hand or lags it by
+  // tens of cm), and the arm in between is wound towards its joint limits. Its window carries the hand in the
+  // base's frame for the whole approach instead (route_overlay.hpp), from rest to rest at the via time.
+  const bool reach_window = !settle_goal && base_distance(ctx.base_pose, placed.pose) > kReachWindowMoved;
   // A goal the base must settle at, or go around a table for, gets a route window: the T-KMP's own base motion
   // towards a pose this far from the demonstrations swings off the straight way (route_overlay.hpp).
-  if (route.count > 0 || g.goal.base_settle > 0.0) {
+  if (route.count > 0 || g.goal.base_settle > 0.0 || reach_window) {
     const double from_tau = ctx.route_from_given ? std::max(ctx.route_from_tau, ctx.tau_anchor) : ctx.tau_anchor;
     RouteWindow& w = g.route;
-    w.tau_end = g.goal.base_settle > 0.0 ? tau_via - g.goal.base_settle : tau_via - kRouteFinalLead;
     // The window opens where the T-KMP is pinned: at the update's anchor, or at the pick a place route starts from.
     w.tau_begin = from_tau;
-    if (!(w.tau_end > w.tau_begin)) return unreachable(Status::kOutOfDomain, world::PlacementReason::kNoRoute);
-    w.goal_base = placed.pose;
-    // The hand ends the route above the target, where the settle via-point holds it (when the goal settles).
-    const Vec3 above = target + Vec3(0.0, 0.0, kRouteSettleLift);
-    if (g.goal.base_settle > 0.0) {
-      g.goal.settle_hand = true;
-      g.goal.settle_ee_position = above;
+    if (settle_goal) {
+      w.tau_end = g.goal.base_settle > 0.0 ? tau_via - g.goal.base_settle : tau_via - kRouteFinalLead;
+      if (!(w.tau_end > w.tau_begin)) return unreachable(Status::kOutOfDomain, world::PlacementReason::kNoRoute);
+      w.goal_base = placed.pose;
+      // The hand ends the route above the target, where the settle via-point holds it (when the goal settles).
+      const Vec3 above = target + Vec3(0.0, 0.0, kRouteSettleLift);
+      if (g.goal.base_settle > 0.0) {
+        g.goal.settle_hand = true;
+        g.goal.settle_ee_position = above;
+      }
+      w.goal_hand_offset = hand_offset(placed.pose, above);
+      w.carry_height = above.z();
+      for (int i = 0; i < config.obstacles.count; ++i) {
+        const world::Obstacle& o = config.obstacles.boxes[to_index(i)];
+        if (o.kind == world::ObstacleKind::kTable) w.carry_height = std::max(w.carry_height, o.top_z + kRouteHandLift);
+      }
+      w.blend = kRouteBlend;
+      w.tau_hold = tau_via;
+    } else {
+      // A reach: the route ends at the via-point itself, at rest, where the T-KMP is pinned too; no blends (the
+      // window starts where the anchor pins the T-KMP, and a reach starts from the rest of the previous one).
+      w.tau_end = tau_via;
+      if (!(w.tau_end > w.tau_begin)) return unreachable(Status::kOutOfDomain, world::PlacementReason::kNoRoute);
+      w.goal_base = placed.pose;
+      w.goal_hand_offset = hand_offset(placed.pose, target);
+      w.carry_height = 0.0;  // no lift: the hand's height goes straight from where it is to the target's
+      w.blend = 0.0;
+      w.tau_hold = 0.0;
     }
-    w.goal_hand_offset = hand_offset(placed.pose, above);
-    w.carry_height = above.z();
-    for (int i = 0; i < config.obstacles.count; ++i) {
-      const world::Obstacle& o = config.obstacles.boxes[to_index(i)];
-      if (o.kind == world::ObstacleKind::kTable) w.carry_height = std::max(w.carry_height, o.top_z + kRouteHandLift);
-    }
-    w.blend = kRouteBlend;
-    w.tau_hold = tau_via;
     g.routed = true;
     g.route_corners = route.count;
     g.route_length = route.length;

@@ -94,6 +94,9 @@ inline constexpr double kPickReachMargin = 0.03;
 /// winds the arm into its joint 5/6 limits, where the velocity-level hierarchy holds it (a strict level 1 cannot
 /// leave a limit that blocks it)
 inline constexpr double kPlacementCone = 1.0471975511965976;  // 60 deg
+/// [m] placement metric (base_placement.hpp): a reach that moves the base this far from where it stands gets a
+/// route window (goal_policy.cpp)
+inline constexpr double kReachWindowMoved = 0.3;
 inline constexpr double kRouteFinalLead = 1.0;  ///< [s] reference time: window end before an unsettled via time
 inline constexpr double kRouteHandLift = 0.2;   ///< [m] carried hand height above the highest table top
 inline constexpr double kRouteBlend = 1.0;      ///< [s] reference time: RouteWindow::blend
