@@ -148,6 +148,23 @@ TEST(ReportChecks, AReferenceJumpOfMoreThanAMillimetreAtAnUpdateFails) {
   EXPECT_EQ(f.failed(), Names{"reference jump at an update"});
 }
 
+TEST(ReportChecks, ARefusedPlacePointFailsTheRunAsARefusedTargetNamingWhy) {
+  Fake f;
+  RunEvent e;
+  e.t = 0.001;
+  e.goal.role = hal::TargetRole::kPlace;
+  e.goal.status = Status::kOutOfDomain;
+  e.goal.refusal = skill::GoalRefusal::kViaOutsideSpan;
+  f.rec.events.push_back(e);
+  EXPECT_EQ(f.failed(), Names{"targets refused"});
+  const Summary s = summarize(f.record());
+  for (const Check& c : s.checks) {
+    if (c.name == "targets refused") {
+      EXPECT_NE(c.detail.find(skill::to_string(skill::GoalRefusal::kViaOutsideSpan)), std::string::npos) << c.detail;
+    }
+  }
+}
+
 TEST(ReportChecks, AReferenceOutsideTheRoomFails) {
   Fake f;  // the paper's lab: walls around x in [-1.5, 5.5], y in [-2.5, 3.5]
   f.row(10)[k_ref_px] = 6.0;

@@ -242,13 +242,18 @@ Summary summarize(const RunRecord& run, const Tolerances& tol) {
   // next object goal; it is required unless a later move replaced it before its via time.
   std::vector<const RunEvent*> objects;
   const RunEvent* place = nullptr;
+  std::uint64_t refused = 0;   // object targets and place points the skill refused
+  std::string refused_place;  // why the last refused place point was refused
   for (const auto& e : run.events) {
     if (e.goal.role == hal::TargetRole::kObject) objects.push_back(&e);
     if (e.goal.role == hal::TargetRole::kPlace) place = &e;
+    if (e.goal.role == hal::TargetRole::kPlace && !ok(e.goal.status)) {
+      ++refused;
+      refused_place = std::string("place point refused: ") + skill::to_string(e.goal.refusal);
+    }
     s.max_update_jump_position = std::max(s.max_update_jump_position, e.goal.jump_position);
     s.max_update_jump_velocity = std::max(s.max_update_jump_velocity, e.goal.jump_velocity);
   }
-  std::uint64_t refused = 0;
   for (std::size_t m = 0; m < objects.size(); ++m) {
     const RunEvent& e = *objects[m];
     TargetCheck tc;
@@ -294,7 +299,7 @@ Summary summarize(const RunRecord& run, const Tolerances& tol) {
     add_check(s, name + " reached (" + (tc.pick ? "pick" : "reach") + ")", tc.min_distance, tol.target_reach, "m",
               false, "closest at t = " + fmt("%.2f", tc.t_min) + " s; via at " + fmt("%.2f", tc.t_via) + " s");
   }
-  add_check(s, "targets refused", double(refused), 0.0, "", false);
+  add_check(s, "targets refused", double(refused), 0.0, "", false, refused_place);
 
   // Pick and place (what the plant's gripper did).
   const ObjectState& obj = plant.object;
