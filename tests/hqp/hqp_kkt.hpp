@@ -4,6 +4,7 @@
 /// solution x, computed from x and the problem alone (no solver internals), so it can grade our solver and ALGLIB
 /// alike.
 ///
+/// Inequality rows C x <= d (optional) add their own level first: see the row-aware check_kkt below.
 /// Level k is checked on S(k-1) = {box, A_j x' = A_j x (j < k), bounds locked by earlier levels fixed}:
 ///   Z = null([A_0..A_{k-1}; E_locked]),   Z' g_k = Z' sum_{i at a bound, not locked} s_i lambda_i e_i,  lambda >= 0
 /// with g_k = A_k'(A_k x - b_k). The stationarity residual is the NNLS residual (zero iff KKT holds), relative to
@@ -96,11 +97,20 @@ inline Eigen::MatrixXd null_basis(const Eigen::MatrixXd& m, int n, double rel = 
   return svd.matrixV().rightCols(n - rank);
 }
 
-/// Lexicographic KKT check. `levels` = (A_k, b_k) in priority order (append (I, x_tie) to check the tie-break).
-inline KktReport check_kkt(const std::vector<std::pair<Eigen::MatrixXd, Eigen::VectorXd>>& levels,
-                           const Eigen::VectorXd& lo_in, const Eigen::VectorXd& hi_in, const Eigen::VectorXd& x,
-                           double lock_rel = 1e-7) {
+/// Lexicographic KKT check with inequality rows C x <= d above the levels (C may have zero rows: the box-only check).
+/// `levels` = (A_k, b_k) in priority order (append (I, x_tie) to check the tie-break).
+///
+/// Rows: the first reported level is the rows' own, min ||max(0, C x - d)||^2 over the box: its task is the rows
+/// violated at x (c_i x - d_i > row_tol_i) and only the bounds are sign-constrained (a met row costs nothing to first
+/// order). The violated rows then join the equality rows of every lower level (they keep their minimal violation),
+/// and a met row at c_i x = d_i (within row_tol_i) is sign-constrained at every lower level like a bound (column
+/// -Z' c_i'), locked when its multiplier exceeds lock_rel * scale. With zero rows no level is added.
+inline KktReport check_kkt(const std::vector<std::pair<Eigen::MatrixXd, Eigen::VectorXd>>& levels_in,
+                           const Eigen::VectorXd& lo_in, const Eigen::VectorXd& hi_in, const Eigen::MatrixXd& c_rows,
+                           const Eigen::VectorXd& d_rows, const Eigen::VectorXd& x, double lock_rel = 1e-7,
+                           double row_rel = 1e-8) {
   const int n = static_cast<int>(x.size());
+  const int m = static_cast<int>(c_rows.rows());
   KktReport rep;
   Eigen::VectorXd lo = lo_in, hi = hi_in;
   for (int i = 0; i < n; ++i)
@@ -113,39 +123,78 @@ inline KktReport check_kkt(const std::vector<std::pair<Eigen::MatrixXd, Eigen::V
     else if (x(i) - lo(i) <= tb) side[static_cast<std::size_t>(i)] = -1;
     else if (hi(i) - x(i) <= tb) side[static_cast<std::size_t>(i)] = 1;
   }
+  // Rows: 1 violated (the rows level's task), 0 met with equality (sign-constrained below), -1 met strictly.
+  std::vector<int> row_state(static_cast<std::size_t>(m), -1);
+  std::vector<bool> row_locked(static_cast<std::size_t>(m), false);
+  std::vector<std::pair<Eigen::MatrixXd, Eigen::VectorXd>> levels;
+  if (m > 0) {
+    std::vector<int> viol;
+    for (int i = 0; i < m; ++i) {
+      const double r = c_rows.row(i).dot(x) - d_rows(i);
+      const double tol = row_rel * (std::fabs(d_rows(i)) + c_rows.row(i).cwiseAbs().dot(x.cwiseAbs())) + 1e-14;
+      int& st = row_state[static_cast<std::size_t>(i)];
+      st = r > tol ? 1 : (r >= -tol ? 0 : -1);
+      if (st == 1) viol.push_back(i);
+    }
+    Eigen::MatrixXd av(static_cast<Eigen::Index>(viol.size()), n);
+    Eigen::VectorXd bv(static_cast<Eigen::Index>(viol.size()));
+    for (std::size_t k = 0; k < viol.size(); ++k) {
+      av.row(static_cast<Eigen::Index>(k)) = c_rows.row(viol[k]);
+      bv(static_cast<Eigen::Index>(k)) = d_rows(viol[k]);
+    }
+    if (viol.empty()) {  // a zero level: the check is trivially met, the rows stay inequalities
+      av = Eigen::MatrixXd::Zero(1, n);
+      bv = Eigen::VectorXd::Zero(1);
+    }
+    levels.emplace_back(av, bv);
+  }
+  const int first_task = m > 0 ? 1 : 0;
+  for (const auto& l : levels_in) levels.push_back(l);
   std::vector<bool> locked(static_cast<std::size_t>(n), false);
   for (int i = 0; i < n; ++i) locked[static_cast<std::size_t>(i)] = side[static_cast<std::size_t>(i)] == 2;
   Eigen::MatrixXd eq(0, n);
-  for (const auto& [a, b] : levels) {
+  for (std::size_t li = 0; li < levels.size(); ++li) {
+    const auto& [a, b] = levels[li];
     KktLevel lv;
-    // constraint rows: earlier tasks + locked unit rows
+    // constraint rows: earlier tasks + locked unit rows + locked inequality rows
     int nl = 0;
     for (int i = 0; i < n; ++i) nl += locked[static_cast<std::size_t>(i)] ? 1 : 0;
-    Eigen::MatrixXd m(eq.rows() + nl, n);
-    m.topRows(eq.rows()) = eq;
+    for (int i = 0; i < m; ++i) nl += row_locked[static_cast<std::size_t>(i)] ? 1 : 0;
+    Eigen::MatrixXd mm(eq.rows() + nl, n);
+    mm.topRows(eq.rows()) = eq;
     int r = static_cast<int>(eq.rows());
     for (int i = 0; i < n; ++i)
-      if (locked[static_cast<std::size_t>(i)]) m.row(r++) = Eigen::RowVectorXd::Unit(n, i);
-    const Eigen::MatrixXd z = null_basis(m, n);
+      if (locked[static_cast<std::size_t>(i)]) mm.row(r++) = Eigen::RowVectorXd::Unit(n, i);
+    for (int i = 0; i < m; ++i)
+      if (row_locked[static_cast<std::size_t>(i)]) mm.row(r++) = c_rows.row(i);
+    const Eigen::MatrixXd z = null_basis(mm, n);
     const Eigen::VectorXd g = a.transpose() * (a * x - b);
     const double scale = a.norm() * (b.norm() + a.norm() * x.norm()) + 1e-300;
-    std::vector<int> w;
-    for (int i = 0; i < n; ++i)
-      if (!locked[static_cast<std::size_t>(i)] && (side[static_cast<std::size_t>(i)] == -1 || side[static_cast<std::size_t>(i)] == 1))
-        w.push_back(i);
-    lv.at_bound = static_cast<int>(w.size());
-    Eigen::MatrixXd c(z.cols(), static_cast<Eigen::Index>(w.size()));
-    for (std::size_t k = 0; k < w.size(); ++k) {
-      // s_i e_i with s = +1 at a lower bound (gradient must point into the box), -1 at an upper bound
-      const double s = side[static_cast<std::size_t>(w[k])] == -1 ? 1.0 : -1.0;
-      c.col(static_cast<Eigen::Index>(k)) = s * z.row(w[k]).transpose();
+    // sign-constrained constraints: (x-space normal, sign), sign +1 at a lower bound, -1 at an upper bound / a row
+    std::vector<std::pair<Eigen::VectorXd, int>> w;  // (normal, bound var or -1 - row)
+    std::vector<int> w_id;
+    for (int i = 0; i < n; ++i) {
+      const int sd = side[static_cast<std::size_t>(i)];
+      if (!locked[static_cast<std::size_t>(i)] && (sd == -1 || sd == 1)) {
+        w.emplace_back((sd == -1 ? 1.0 : -1.0) * Eigen::VectorXd::Unit(n, i), i);
+      }
     }
-    const Eigen::VectorXd d = z.transpose() * g;
+    if (static_cast<int>(li) >= first_task) {
+      for (int i = 0; i < m; ++i)
+        if (row_state[static_cast<std::size_t>(i)] == 0 && !row_locked[static_cast<std::size_t>(i)])
+          w.emplace_back(-c_rows.row(i).transpose(), -1 - i);
+    }
+    lv.at_bound = static_cast<int>(w.size());
+    Eigen::MatrixXd cm(z.cols(), static_cast<Eigen::Index>(w.size()));
+    for (std::size_t k = 0; k < w.size(); ++k) cm.col(static_cast<Eigen::Index>(k)) = z.transpose() * w[k].first;
+    const Eigen::VectorXd dd = z.transpose() * g;
     Eigen::VectorXd lam;
-    lv.stationarity = nnls(c, d, lam) / scale;
+    lv.stationarity = nnls(cm, dd, lam) / scale;
     for (std::size_t k = 0; k < w.size(); ++k)
       if (lam(static_cast<Eigen::Index>(k)) > lock_rel * scale) {
-        locked[static_cast<std::size_t>(w[k])] = true;
+        const int id = w[k].second;
+        if (id >= 0) locked[static_cast<std::size_t>(id)] = true;
+        else row_locked[static_cast<std::size_t>(-1 - id)] = true;
         ++lv.locked;
       }
     Eigen::MatrixXd eq2(eq.rows() + a.rows(), n);
@@ -156,6 +205,13 @@ inline KktReport check_kkt(const std::vector<std::pair<Eigen::MatrixXd, Eigen::V
   return rep;
 }
 
+/// Lexicographic KKT check of the box-only problem. `levels` = (A_k, b_k) in priority order.
+inline KktReport check_kkt(const std::vector<std::pair<Eigen::MatrixXd, Eigen::VectorXd>>& levels,
+                           const Eigen::VectorXd& lo_in, const Eigen::VectorXd& hi_in, const Eigen::VectorXd& x,
+                           double lock_rel = 1e-7) {
+  return check_kkt(levels, lo_in, hi_in, Eigen::MatrixXd(0, x.size()), Eigen::VectorXd(0), x, lock_rel);
+}
+
 /// Convenience for a two-level Problem (optionally with the tie-break level).
 template <typename P>
 KktReport check_kkt(const P& p, const Eigen::VectorXd& x, bool with_tie_break) {
@@ -163,7 +219,9 @@ KktReport check_kkt(const P& p, const Eigen::VectorXd& x, bool with_tie_break) {
   lv.emplace_back(p.template level<0>().a, p.template level<0>().b);
   if constexpr (P::kLevels > 1) lv.emplace_back(p.template level<1>().a, p.template level<1>().b);
   if (with_tie_break) lv.emplace_back(Eigen::MatrixXd::Identity(P::kVars, P::kVars), p.x_tie);
-  return check_kkt(lv, p.lo, p.hi, x);
+  const Eigen::MatrixXd c = p.c.topRows(p.row_count);
+  const Eigen::VectorXd d = p.d.head(p.row_count);
+  return check_kkt(lv, p.lo, p.hi, c, d, x);
 }
 
 }  // namespace wbl::hqp::testing

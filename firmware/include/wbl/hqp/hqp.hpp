@@ -1,8 +1,10 @@
 #pragma once
 /// @file hqp.hpp
-/// Hierarchical (lexicographic) least squares with box bounds, sized at compile time (paper §2.3).
+/// Hierarchical (lexicographic) least squares with box bounds and general inequality rows, sized at compile time
+/// (paper §2.3).
 ///
-///   level 0:  x0* in S0 = argmin_{lo <= x <= hi} ||A_0 x - b_0||^2
+///   rows:     w* = argmin_{lo <= x <= hi} ||max(0, C x - d)||^2        (the inequality level, above level 0)
+///   level 0:  x0* in S0 = argmin_{lo <= x <= hi, C x <= d + w*} ||A_0 x - b_0||^2
 ///   level k:  xk* in Sk = argmin_{x in S(k-1)}  ||A_k x - b_k||^2          (exact priority, not a weighted sum)
 ///   tie-break (optional, Settings::tie_break): x* = argmin_{x in S(L-1)} ||x - x_tie||^2  -> unique answer even when
 ///             the task levels leave variables undetermined (e.g. the "without base tracking" ablation).
@@ -10,10 +12,19 @@
 /// Level k's optimum is carried to level k+1 as (a) the bounds that are strongly active at level k (non-zero
 /// multiplier) become fixed, and (b) the remaining freedom is the nullspace of A_k within the previous freedom. The
 /// level's residual is kept as it is: an unreachable (saturated) level never turns into an infeasible equality
-/// (Kanoun et al., IEEE T-RO 2011; Escande et al., IJRR 2014). Algorithm: primal active set on the box, one
+/// (Kanoun et al., IEEE T-RO 2011; Escande et al., IJRR 2014). Algorithm: primal active set on the box and the
+/// rows, one
 /// orthonormal nullspace basis per level,
 /// hand-written Householder QR (no Eigen decompositions, no heap, no exceptions); a level whose A Z has full column
 /// rank (the usual level 2) takes its steps by the range-space method instead. See detail/solver_impl.hpp.
+///
+/// Inequality rows (Problem::c, d, row_count; at most kHqpMaxInequalityRows): the slack formulation of Kanoun et
+/// al. (T-RO 2011), min ||w||^2 s.t. C x - d <= w, solved as its own level before level 0. When {box, C x <= d} is
+/// feasible, w* = 0 and the rows are hard constraints of every level; when it is not, the rows' violation is
+/// minimised over the box first and each violated row is then held at exactly its optimal violation (it is relaxed
+/// by w*_i and no more) for the lower levels. The violated rows at that optimum are kRelaxed and flagged
+/// (Flags::rows_infeasible). row_count = 0 is exactly the box-only solver (same arithmetic, bit-identical answers).
+/// See detail/inequality_rows.hpp.
 ///
 /// Project instance: WholeBodyHqp (x = joint velocities dq [rad/s | m/s], 10 variables; level 0 = 6-row CLIK,
 /// level 1 = 10-row base tracking + arm posture).
@@ -36,6 +47,16 @@ enum class BoundState : std::int8_t {
   kFixed = 2,   ///< lo_i == hi_i (given, or after box repair): x_i is that value
 };
 
+/// Per-row state of the inequality rows C x <= d at the returned solution.
+enum class RowState : std::int8_t {
+  kInactive = 0,  ///< not held (c_i x <= d_i; may still be met with equality by chance), or beyond row_count
+  kActive = 1,    ///< held at c_i x = d_i by the working set or locked by a level
+  kRelaxed = 2,   ///< infeasible row set: violated by its minimal amount w*_i > 0 (c_i x = d_i + w*_i, held)
+};
+
+/// bound locked by the inequality-row level (Result::locked_at), which comes before level 0
+inline constexpr std::int8_t kLockedByRows = -2;
+
 /// Algorithm outcome (separate from the call Status).
 enum class Outcome : std::uint8_t {
   kOptimal = 0,     ///< every level (and the tie-break) satisfied its KKT conditions to tolerance
@@ -51,6 +72,7 @@ struct Flags {
   bool invalid_input = false;      ///< NaN/Inf in A, b, lo, hi or x_tie
   bool warm_started = false;       ///< the previous solve's working set and iterate were used as the start
   bool level_unreachable = false;  ///< some level kept a non-zero residual at its optimum (saturated task)
+  bool rows_infeasible = false;    ///< {box, C x <= d} is empty: the rows are relaxed by their minimal violation
 };
 
 /// Solver settings (validated by Solver::configure; the defaults are valid and are what the project uses).
@@ -70,14 +92,23 @@ struct Level {
   Eigen::Matrix<double, Rows, 1> b = Eigen::Matrix<double, Rows, 1>::Zero();  ///< task target
 };
 
-/// The problem: levels in priority order (level 0 first), the box, and the tie-break target.
-/// Every field is written by the caller each tick; the solver never keeps a reference to it.
+/// The problem: inequality rows (highest priority), levels in priority order (level 0 first), the box, and the
+/// tie-break target. Every field is written by the caller each tick; the solver never keeps a reference to it.
 template <int N, int... Rows>
 struct Problem {
   static constexpr int kVars = N;
   static constexpr int kLevels = static_cast<int>(sizeof...(Rows));
   static constexpr std::array<int, sizeof...(Rows)> kRows{Rows...};
+  static constexpr int kMaxRows = kHqpMaxInequalityRows;  ///< capacity of the inequality block
   using Vector = Eigen::Matrix<double, N, 1>;
+  using RowMatrix = Eigen::Matrix<double, kMaxRows, N>;
+  using RowVector = Eigen::Matrix<double, kMaxRows, 1>;
+
+  /// Inequality rows C x <= d (rows [0, row_count) in use; the others are ignored, whatever they hold). Units: C x
+  /// in d's units (the project: distance rates [m/s]).
+  RowMatrix c = RowMatrix::Zero();
+  RowVector d = RowVector::Zero();
+  int row_count = 0;  ///< in [0, kMaxRows]; outside it the input is invalid
 
   std::tuple<Level<N, Rows>...> levels;  ///< access with level<K>() below
   Vector lo = Vector::Constant(-1.0);    ///< lower bounds (lo_i > hi_i is repaired and flagged)
@@ -97,15 +128,20 @@ struct Problem {
 /// Output of one solve (caller-owned).
 template <int N, int Levels>
 struct Result {
+  static constexpr int kMaxRows = kHqpMaxInequalityRows;
   Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();  ///< the solution (always inside the box)
   Outcome outcome = Outcome::kInvalidInput;
   Flags flags{};
   int iterations = 0;                      ///< active-set iterations, all levels + tie-break
   std::array<double, Levels> objective{};  ///< ||A_k x - b_k||^2 per level at x
   std::array<BoundState, N> bound{};       ///< bound state per variable at x
-  std::array<std::int8_t, N> locked_at{};  ///< level at which the bound was fixed for lower levels, -1 if never
-  int active_bounds = 0;                   ///< variables in kLower/kUpper/kFixed
-  int free_dim = 0;                        ///< dimension of the freedom left after the last task level
+  /// level at which the bound was fixed for lower levels, -1 if never, kLockedByRows by the inequality-row level
+  std::array<std::int8_t, N> locked_at{};
+  int active_bounds = 0;                 ///< variables in kLower/kUpper/kFixed
+  int free_dim = 0;                      ///< dimension of the freedom left after the last task level
+  std::array<RowState, kMaxRows> row{};  ///< state per inequality row (kInactive beyond row_count)
+  double row_violation = 0.0;            ///< ||max(0, C x - d)||^2 at x, in d's units squared
+  int active_rows = 0;                   ///< rows in kActive/kRelaxed
 };
 
 }  // namespace wbl::hqp

@@ -55,8 +55,9 @@ struct HouseholderQr {
   }
 
   /// Rank-revealing QR with column pivoting (largest remaining column norm first). Stops when the largest remaining
-  /// norm is <= rel_tol * (largest initial norm); rank = reflectors built. Columns beyond rank are not triangular.
-  void factor_pivoted(int r, int c, double rel_tol) noexcept {
+  /// norm is <= rel_tol * (largest initial norm) or <= abs_tol; rank = reflectors built. Columns beyond rank are not
+  /// triangular.
+  void factor_pivoted(int r, int c, double rel_tol, double abs_tol = 0.0) noexcept {
     rows = r;
     cols = c;
     rank = 0;
@@ -84,7 +85,7 @@ struct HouseholderQr {
       }
       const double nrm = std::sqrt(bn);
       if (k == 0) first = nrm;
-      if (nrm <= rel_tol * first || nrm == 0.0) break;
+      if (nrm <= rel_tol * first || nrm <= abs_tol || nrm == 0.0) break;
       if (best != k) {
         for (int i = 0; i < r; ++i) {
           const double t = m.coeff(i, k);

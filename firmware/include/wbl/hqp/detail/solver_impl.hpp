@@ -19,9 +19,12 @@
 ///    of W stays as the start working set of the next level; Z <- Z null([Z_L; A Z]). The level's residual is left
 ///    as it is, so an unreachable level never becomes an (infeasible) equality.
 ///  * Optional tie-break level: min ||x - x_tie||^2 in what remains (unique answer).
+///  * Inequality rows (row_count > 0): held, released and locked like bounds (inequality_rows.hpp), and first of
+///    all the inequality-row level, which minimises their violation over the box (row_level.hpp).
 #include <cmath>
 #include <utility>
 
+#include "wbl/hqp/detail/inequality_rows.hpp"
 #include "wbl/index.hpp"
 #include "wbl/linalg/cholesky.hpp"
 
@@ -72,14 +75,14 @@ template <typename G>
   return static_cast<int>(G::OuterStrideAtCompileTime);
 }
 
-/// In-place Cholesky of the leading n x n block of g (lower). False if a pivot is <= rel * (largest diagonal):
-/// then the caller takes the rank-revealing QR path (the normal equations square the condition number).
+/// In-place Cholesky of the leading n x n block of g (lower). False if a pivot is <= rel * (largest diagonal) or
+/// <= abs_floor: then the caller takes the rank-revealing QR path (the normal equations square the condition number).
 template <typename G>
-[[nodiscard]] inline bool cholesky(G& g, int n, double rel) noexcept {
+[[nodiscard]] inline bool cholesky(G& g, int n, double rel, double abs_floor = 0.0) noexcept {
   double dm = 0.0;
   for (int i = 0; i < n; ++i) dm = dmax(dm, g.coeff(i, i));
-  const double floor = rel * dm;
-  if (!(dm > 0.0)) return false;
+  const double floor = dmax(rel * dm, abs_floor);
+  if (!(dm > abs_floor)) return false;
   return linalg::cholesky_lower<linalg::SumOrder::kSequential>(g.data(), n, leading_dimension<G>(),
                                                                linalg::PivotFloor{floor, 0.0});
 }
@@ -157,6 +160,46 @@ inline void update_residual(State& s, const Eigen::Matrix<double, M, State::kN>*
   }
 }
 
+/// Rows of A Z with |a_i Z| <= 1e-10 |a_i| are set to zero: they are rounding noise of a task row that is constant
+/// on Z, and the relative rank tests (each row against its own norm in Z) would take them for independent rows.
+/// With inequality rows this is the normal case, not an accident: a hand row -n' J_tcp lies in the CLIK level's row
+/// space, so once it is locked the CLIK rows along n are constant on Z; and a hand row is blind to the last joint
+/// up to rounding in the Jacobian. Applied only in the inequality-row level and after a row was locked
+/// (s.clean_task_rows): the box-only solver never gets here.
+template <int M, typename State>
+inline void zero_negligible_task_rows(State& s, const Eigen::Matrix<double, M, State::kN>* a) noexcept {
+  for (int i = 0; i < M; ++i) {
+    double sq = 0.0;
+    for (int j = 0; j < s.basis_dim; ++j) sq += s.task_in_basis.coeff(i, j) * s.task_in_basis.coeff(i, j);
+    const double full = a == nullptr ? 1.0 : a->row(i).squaredNorm();
+    if (sq <= 1e-20 * full)
+      for (int j = 0; j < s.basis_dim; ++j) s.task_in_basis.coeffRef(i, j) = 0.0;
+  }
+}
+
+/// Held bounds whose row of Z is rounding noise (|Z_i| <= 1e-10; Z is orthonormal, so 1 is a full row) do not
+/// constrain the face: x_i does not move on Z. They leave W (the ratio test's clamp keeps x_i on its bound). The
+/// relaxed and locked rows make this case: a hand row's entry for a joint its point is blind to is rounding noise of
+/// the Jacobian, and Z null(C Z) couples that joint to the others by noise / signal. Only under s.clean_task_rows.
+template <typename State>
+inline void drop_bounds_constant_on_z(State& s) noexcept {
+  int k = 0;
+  for (int c = 0; c < s.working_size; ++c) {
+    const int id = s.working_set[to_index(c)];
+    double sq = 0.0;
+    if (id < State::kN)
+      for (int j = 0; j < s.basis_dim; ++j) sq += s.basis.coeff(id, j) * s.basis.coeff(id, j);
+    if (id < State::kN && sq <= 1e-20) {
+      s.in_working_set[to_index(id)] = false;
+      s.bound_side[to_index(id)] = 0;
+      continue;
+    }
+    s.working_set[to_index(k++)] = id;
+  }
+  if (k < s.working_size) s.vtv_factor_rows = 0;  // the range-space factor's row order changed
+  s.working_size = k;
+}
+
 /// Free coordinates P = null(Y_W) for the current working set (drops W rows that are dependent in Z: the accepted
 /// ones already hold those variables).
 template <typename State>
@@ -171,7 +214,12 @@ inline void build_directions(State& s) noexcept {
   const int w = s.working_size;
   for (int c = 0; c < w; ++c) {
     const int var = s.working_set[to_index(c)];
-    for (int i = 0; i < s.basis_dim; ++i) s.held_qr.m.coeffRef(i, c) = s.basis.coeff(var, i);
+    if (var < kN) {
+      for (int i = 0; i < s.basis_dim; ++i) s.held_qr.m.coeffRef(i, c) = s.basis.coeff(var, i);
+    } else {
+      auto col = s.held_qr.m.col(c);
+      row_in_basis(s, var - kN, col);
+    }
   }
   s.held_qr.factor_select(s.basis_dim, w, 1e-9);
   if (s.held_qr.rank < w) {
@@ -199,12 +247,41 @@ inline void build_directions(State& s) noexcept {
   }
 }
 
+/// The least-squares stage's QR and M-vector scratch: the level buffers (kMaxRows long, their padding enters the
+/// reflections) unless the level is longer (the inequality-row level).
+template <int M, typename State>
+[[nodiscard]] inline auto& ls_stage_qr(State& s) noexcept {
+  if constexpr (M <= State::kMaxRows) {
+    return s.ls_qr;
+  } else {
+    return s.row_ls_qr;
+  }
+}
+template <int M, typename State>
+[[nodiscard]] inline auto& ls_stage_scratch(State& s) noexcept {
+  if constexpr (M <= State::kMaxRows) {
+    return s.task_scratch;
+  } else {
+    return s.row_task_scratch;
+  }
+}
+
 /// Minimum-norm least-squares step: s = argmin ||B s + resid||, B = At P; then du = P s, step = Z du.
 template <int M, typename State>
 inline void compute_step(State& s, double rank_tol) noexcept {
+  auto& task_scratch = ls_stage_scratch<M>(s);
+  auto& ls_qr = ls_stage_qr<M>(s);
   const int p = s.face_dim;
   s.step.setZero();
   if (p == 0) return;
+  // With rows locked, B = A Z P can be pure rounding noise (the task is constant on the face) while the relative
+  // rank tests below would invert it: a floor relative to A Z's largest row (zero without rows: bit-identical).
+  double gram_floor = 0.0;
+  if (s.clean_task_rows) {
+    double sq = 0.0;
+    for (int i = 0; i < M; ++i) sq = dmax(sq, s.task_in_basis.row(i).head(s.basis_dim).squaredNorm());
+    gram_floor = 1e-20 * sq;
+  }
   // B = At P (M x p)
   if (s.basis_is_selection) {
     for (int j = 0; j < p; ++j) {
@@ -226,7 +303,7 @@ inline void compute_step(State& s, double rank_tol) noexcept {
     for (int j = 0; j < p; ++j)
       for (int i = j; i < p; ++i)
         s.gram.coeffRef(i, j) = s.task_in_face.col(i).template head<M>().dot(s.task_in_face.col(j).template head<M>());
-    if (cholesky(s.gram, p, kCholRel)) {
+    if (cholesky(s.gram, p, kCholRel, gram_floor)) {
       for (int j = 0; j < p; ++j)
         s.face_step.coeffRef(j) = -s.task_in_face.col(j).template head<M>().dot(s.residual.template head<M>());
       cholesky_solve(s.gram, p, s.face_step);
@@ -249,11 +326,11 @@ inline void compute_step(State& s, double rank_tol) noexcept {
           s.gram.coeffRef(i, j) = v;
         }
     }
-    if (cholesky(s.gram, M, kCholRel)) {
-      for (int i = 0; i < M; ++i) s.task_scratch.coeffRef(i) = -s.residual.coeff(i);
-      cholesky_solve(s.gram, M, s.task_scratch);
+    if (cholesky(s.gram, M, kCholRel, gram_floor)) {
+      for (int i = 0; i < M; ++i) task_scratch.coeffRef(i) = -s.residual.coeff(i);
+      cholesky_solve(s.gram, M, task_scratch);
       for (int j = 0; j < p; ++j)
-        s.face_step.coeffRef(j) = s.task_in_face.col(j).template head<M>().dot(s.task_scratch.template head<M>());
+        s.face_step.coeffRef(j) = s.task_in_face.col(j).template head<M>().dot(task_scratch.template head<M>());
       done = true;
     }
   }
@@ -261,20 +338,20 @@ inline void compute_step(State& s, double rank_tol) noexcept {
     // B' Pi = Q R (pivoted, rank rho); B = Pi R' Q'; with t = Q' s: R' t = -Pi' resid, minimum norm t(rho:p) = 0.
     for (int i = 0; i < M; ++i)
       for (int j = 0; j < p; ++j) s.task_qr.m.coeffRef(j, i) = s.task_in_face.coeff(i, j);
-    s.task_qr.factor_pivoted(p, M, rank_tol);
+    s.task_qr.factor_pivoted(p, M, rank_tol, std::sqrt(gram_floor));
     const int rho = s.task_qr.rank;
     if (rho == 0) return;
-    for (int j = 0; j < M; ++j) s.task_scratch.coeffRef(j) = -s.residual.coeff(s.task_qr.perm[to_index(j)]);
+    for (int j = 0; j < M; ++j) task_scratch.coeffRef(j) = -s.residual.coeff(s.task_qr.perm[to_index(j)]);
     if (rho == M) {
-      s.task_qr.solve_rt(s.task_scratch, rho);
+      s.task_qr.solve_rt(task_scratch, rho);
     } else {
       for (int i = 0; i < rho; ++i)
-        for (int j = 0; j < M; ++j) s.ls_qr.m.coeffRef(j, i) = j >= i ? s.task_qr.m.coeff(i, j) : 0.0;
-      s.ls_qr.factor_select(M, rho, 0.0);
-      s.ls_qr.apply_qt(s.task_scratch);
-      s.ls_qr.solve_r(s.task_scratch, s.ls_qr.rank);
+        for (int j = 0; j < M; ++j) ls_qr.m.coeffRef(j, i) = j >= i ? s.task_qr.m.coeff(i, j) : 0.0;
+      ls_qr.factor_select(M, rho, 0.0);
+      ls_qr.apply_qt(task_scratch);
+      ls_qr.solve_r(task_scratch, ls_qr.rank);
     }
-    for (int j = 0; j < p; ++j) s.face_step.coeffRef(j) = j < rho ? s.task_scratch.coeff(j) : 0.0;
+    for (int j = 0; j < p; ++j) s.face_step.coeffRef(j) = j < rho ? task_scratch.coeff(j) : 0.0;
     s.task_qr.apply_q(s.face_step);
   }
   // step = Z P s
@@ -343,8 +420,10 @@ template <int M, typename State>
         if (s.basis_is_selection) {
           v.setZero();
           v.coeffRef(s.u_index_of[uvar]) = 1.0;
-        } else {
+        } else if (var < State::kN) {
           v = s.basis.row(var).transpose();
+        } else {
+          row_in_basis(s, var - State::kN, v);
         }
         cholesky_forward(s.hessian_factor, r, v);
         s.v_by_var_valid[uvar] = true;
@@ -451,6 +530,7 @@ inline void assemble_level(State& s, const Eigen::Matrix<double, M, State::kN>* 
   if (s.basis_is_selection)
     for (int j = 0; j < s.basis_dim; ++j) s.u_index_of[to_index(s.selected_var[to_index(j)])] = j;
   project_task<M>(s, a);
+  if (s.clean_task_rows) zero_negligible_task_rows<M>(s, a);
   update_residual<M>(s, a, b);
   if (s.basis_is_selection && s.basis_dim > M) {
     s.gram_unlocked.template topLeftCorner<M, M>().noalias() = s.task_in_basis.template topRows<M>().lazyProduct(
@@ -465,6 +545,7 @@ inline void assemble_level(State& s, const Eigen::Matrix<double, M, State::kN>* 
 /// (true: it also gave the multipliers of W), else the nullspace step (false).
 template <int M, typename State>
 [[nodiscard]] inline bool face_least_squares_step(State& s, double rank_tol) noexcept {
+  if (s.clean_task_rows && !s.basis_is_selection) drop_bounds_constant_on_z(s);
   if (s.range_space && range_space_step<M>(s)) return true;
   s.vtv_factor_rows = 0;  // build_directions may drop rows of W
   build_directions(s);
@@ -487,6 +568,15 @@ template <typename State>
     leaving += (v > s.hi.coeff(i) || v < s.lo.coeff(i)) ? 1 : 0;
   }
   if (leaving < 2) return false;
+  if (s.row_count > 0) {
+    Eigen::Matrix<double, kN, 1> seeded = s.x;
+    for (int i = 0; i < kN; ++i) {
+      const auto ui = to_index(i);
+      if (s.locked[ui] || s.in_working_set[ui]) continue;
+      seeded.coeffRef(i) = dmin(dmax(s.x.coeff(i) + s.step.coeff(i), s.lo.coeff(i)), s.hi.coeff(i));
+    }
+    if (!rows_allow_seed(s, seeded)) return false;
+  }
   for (int i = 0; i < kN; ++i) {
     const auto ui = to_index(i);
     if (s.locked[ui] || s.in_working_set[ui]) continue;
@@ -500,12 +590,13 @@ template <typename State>
   return true;
 }
 
-/// Ratio test against the bounds that are not held, then x <- x + alpha step. True if a bound blocked the step
-/// (alpha < 1): that bound is then held (added to W).
+/// Ratio test against the bounds and rows that are not held, then x <- x + alpha step. True if a bound or row blocked
+/// the step (alpha < 1): it is then held (added to W).
 template <typename State>
 [[nodiscard]] inline bool move_to_first_blocking_bound(State& s) noexcept {
   constexpr int kN = State::kN;
-  const double thr = 1e-12 * s.step.cwiseAbs().maxCoeff();
+  // (With locked rows, a bound that does not move on Z up to rounding is no constraint: drop_bounds_constant_on_z.)
+  const double thr = (s.clean_task_rows ? 2e-10 : 1e-12) * s.step.cwiseAbs().maxCoeff();
   double alpha = 1.0;
   int block = -1;
   std::int8_t block_side = 0;
@@ -529,6 +620,7 @@ template <typename State>
       }
     }
   }
+  if (s.row_count > 0) ratio_test_rows(s, alpha, block);
   for (int i = 0; i < kN; ++i) {
     const auto ui = to_index(i);
     if (s.locked[ui] || s.in_working_set[ui]) continue;  // held variables stay exactly on their bound
@@ -536,7 +628,11 @@ template <typename State>
     s.x.coeffRef(i) = dmin(dmax(v, s.lo.coeff(i)), s.hi.coeff(i));
   }
   if (block < 0) return false;
-  add_to_w(s, block, block_side);
+  if (block >= kN) {
+    hold_blocking_row(s, block - kN);
+  } else {
+    add_to_w(s, block, block_side);
+  }
   return true;
 }
 
@@ -592,7 +688,7 @@ template <int M, typename State>
 /// this level's objective). They leave W; the rest of W is the next level's start. Returns how many, in `newly`.
 template <typename State>
 [[nodiscard]] inline int lock_strongly_active_bounds(State& s, double lock_above, int level,
-                                                     std::array<int, State::kN>& newly) noexcept {
+                                                     std::array<int, State::kIds>& newly) noexcept {
   int nl = 0;
   for (int c = 0; c < s.working_size; ++c) {
     const int var = s.working_set[to_index(c)];
@@ -604,7 +700,11 @@ template <typename State>
     remove_from_w(s, var);
     s.bound_side[to_index(var)] = sd;
     s.locked[to_index(var)] = true;
-    s.locked_at[to_index(var)] = static_cast<std::int8_t>(level);
+    if (var < State::kN) {
+      s.locked_at[to_index(var)] = static_cast<std::int8_t>(level);
+    } else {
+      s.clean_task_rows = true;
+    }
   }
   return nl;
 }
@@ -612,7 +712,7 @@ template <typename State>
 /// Z <- Z null([Y_L; A Z]) for the lower levels, Y_L the rows of the `nl` variables just locked (`newly`).
 template <int M, typename State>
 inline void shrink_basis_for_lower_levels(State& s, const Settings& cfg, const Eigen::Matrix<double, M, State::kN>& a,
-                                          const std::array<int, State::kN>& newly, int nl) noexcept {
+                                          const std::array<int, State::kIds>& newly, int nl) noexcept {
   // A Z with full column rank leaves no freedom for any lower level, whatever is locked: prove it before paying
   // for a basis shrink (the usual end of the last task level).
   if (s.range_space || (s.basis_dim <= M && factor_task_gram<M>(s, s.gram))) {
@@ -620,6 +720,10 @@ inline void shrink_basis_for_lower_levels(State& s, const Settings& cfg, const E
     return;
   }
   if (nl > 0) {
+    if (s.basis_is_selection && s.row_count > 0) {
+      for (int c = 0; c < nl; ++c)
+        if (newly[to_index(c)] >= State::kN) leave_selection_mode(s);  // a locked row is no column selection
+    }
     if (s.basis_is_selection) {
       int k = 0;
       for (int j = 0; j < s.basis_dim; ++j) {
@@ -630,13 +734,21 @@ inline void shrink_basis_for_lower_levels(State& s, const Settings& cfg, const E
       }
       s.basis_dim = k;
     } else {
-      for (int c = 0; c < nl; ++c)
-        for (int i = 0; i < s.basis_dim; ++i) s.held_qr.m.coeffRef(i, c) = s.basis.coeff(newly[to_index(c)], i);
+      for (int c = 0; c < nl; ++c) {
+        const int id = newly[to_index(c)];
+        if (id < State::kN) {
+          for (int i = 0; i < s.basis_dim; ++i) s.held_qr.m.coeffRef(i, c) = s.basis.coeff(id, i);
+        } else {
+          auto col = s.held_qr.m.col(c);
+          row_in_basis(s, id - State::kN, col);
+        }
+      }
       s.held_qr.factor_select(s.basis_dim, nl, 1e-9);
       shrink_z(s, s.held_qr, s.held_qr.rank, s.basis_dim - s.held_qr.rank);
       project_task<M>(s, &a);
     }
   }
+  if (s.clean_task_rows) zero_negligible_task_rows<M>(s, &a);
   if (s.basis_dim == 0) return;
   if (nl > 0 && s.basis_dim <= M && factor_task_gram<M>(s, s.gram)) {
     s.basis_dim = 0;
@@ -662,7 +774,7 @@ inline void shrink_basis_for_lower_levels(State& s, const Settings& cfg, const E
 template <int M, typename State>
 inline void commit_level(State& s, const Settings& cfg, const Eigen::Matrix<double, M, State::kN>* a, int level,
                          double gscale) noexcept {
-  std::array<int, State::kN> newly{};
+  std::array<int, State::kIds> newly{};
   const int nl = lock_strongly_active_bounds(s, cfg.lock_tolerance * gscale, level, newly);
   if (a == nullptr) {
     s.basis_dim = 0;
@@ -689,7 +801,51 @@ template <int M, int N>
   return acc.squaredNorm();
 }
 
+/// Solve start for the inequality rows: bounds d, nothing held, locked or violated.
+template <typename State, typename P>
+inline void reset_rows(State& s, const P& p) noexcept {
+  s.row_count = p.row_count;
+  s.row_c = &p.c;
+  s.clean_task_rows = false;
+  for (int i = 0; i < s.row_count; ++i) {
+    const auto id = to_index(State::kN + i);
+    s.row_bound.coeffRef(i) = p.d.coeff(i);
+    s.row_violated[to_index(i)] = false;
+    s.locked[id] = false;
+    s.in_working_set[id] = false;
+    s.bound_side[id] = 0;
+    s.multiplier[id] = 0.0;
+  }
+}
+
+/// Result fields of the rows at x (kInactive beyond row_count).
+template <typename State, typename P, typename R>
+inline void write_row_result(const State& s, const P& p, R& out) noexcept {
+  out.row.fill(RowState::kInactive);
+  out.row_violation = 0.0;
+  out.active_rows = 0;
+  for (int i = 0; i < s.row_count; ++i) {
+    const auto id = to_index(State::kN + i);
+    RowState st = RowState::kInactive;
+    if (s.row_violated[to_index(i)] && s.locked[id]) {
+      st = RowState::kRelaxed;
+    } else if (s.in_working_set[id] || s.locked[id]) {
+      st = RowState::kActive;
+    }
+    out.row[to_index(i)] = st;
+    out.active_rows += st != RowState::kInactive ? 1 : 0;
+    const double v = p.c.row(i).dot(s.x.transpose()) - p.d.coeff(i);
+    out.row_violation += v > 0.0 ? v * v : 0.0;
+    out.flags.rows_infeasible = out.flags.rows_infeasible || st == RowState::kRelaxed;
+  }
+}
+
 }  // namespace detail
+}  // namespace wbl::hqp
+
+#include "wbl/hqp/detail/row_level.hpp"  // the inequality-row level, built from the level pieces above
+
+namespace wbl::hqp {
 
 template <int N, int... Rows>
 Status Solver<N, Rows...>::configure(const Settings& cfg) noexcept {
@@ -708,6 +864,11 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
   constexpr auto kIdx = std::make_index_sequence<sizeof...(Rows)>{};
 
   bool finite = detail::all_finite(p.lo) && detail::all_finite(p.hi) && detail::all_finite(p.x_tie);
+  const bool rows_valid = p.row_count >= 0 && p.row_count <= ProblemType::kMaxRows;
+  if (rows_valid && p.row_count > 0) {
+    finite = finite && detail::all_finite(p.c.topRows(p.row_count)) && detail::all_finite(p.d.head(p.row_count));
+  }
+  finite = finite && rows_valid;
   // clang-format 14 splits an immediately invoked template lambda (llvm-project#68913)
   // clang-format off
   [&]<std::size_t... K>(std::index_sequence<K...>) {
@@ -726,6 +887,10 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
     out.locked_at.fill(-1);
     out.active_bounds = 0;
     out.free_dim = 0;
+    out.row.fill(RowState::kInactive);
+    out.row_violation = 0.0;
+    out.active_rows = 0;
+    s.row_count = 0;
     s.warm_valid = false;
     return Status::kInvalidArgument;
   }
@@ -771,6 +936,8 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
     }
   }
   out.flags.warm_started = warm;
+  detail::reset_rows(s, p);
+  if (s.row_count > 0 && s.basis_dim > 0) detail::run_row_level(s, settings_);
 
   int free_dim = s.basis_dim;
   // clang-format 14 splits an immediately invoked template lambda (llvm-project#68913)
@@ -820,6 +987,8 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
      ...);
   }(kIdx);
   // clang-format on
+  detail::write_row_result(s, p, out);
+  s.row_c = nullptr;
   s.prev_x = s.x;
   s.warm_valid = true;
   return Status::kOk;
