@@ -1,6 +1,7 @@
 /// Our HQP against the paper's solver (ALGLIB QP-BLEIC, two sequential QPs with A_0 x = A_0 x0*) on
 /// 100,000 seeded random problems of the project stack (60k level-0-reachable, 40k saturated), plus the KKT oracle on
-/// every one of our answers. Where the two disagree the KKT residuals of both say who is off.
+/// every one of our answers. Where the two disagree the KKT residuals of both say who is off. With inequality rows:
+/// three sequential QPs (the rows' violation first, hqp_alglib_rows.hpp) on seeded problems of every row family.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,8 +9,10 @@
 #include <cstdio>
 
 #include "wbl/bench/hqp_alglib.hpp"
+#include "hqp_alglib_rows.hpp"
 #include "hqp_kkt.hpp"
 #include "wbl/bench/hqp_problem_gen.hpp"
+#include "wbl/bench/hqp_row_problem_gen.hpp"
 #include "wbl/hqp/hqp.hpp"
 
 namespace {
@@ -131,6 +134,144 @@ TEST(HqpVsAlglib, AgreesOrIsKktBetterOn40kSaturatedProblems) {
   EXPECT_LE(t.our_kkt_max, 1e-9);
   EXPECT_LE(t.our_primal_max, 0.0);
   EXPECT_EQ(t.ours_worse, 0);
+}
+
+/// Rows: the lexicographic triple (row violation, f0, f1) of ours against ALGLIB's sequential solves; disagreements
+/// decided by the row-aware KKT oracle as above.
+struct RowTally {
+  int problems = 0;
+  int ours_not_optimal = 0;
+  int alglib_failed = 0;
+  int disagree = 0;
+  int alglib_worse = 0;
+  int ours_worse = 0;
+  int rows_active = 0;
+  int rows_infeasible = 0;
+  double our_kkt_max = 0.0;
+  double our_primal_max = 0.0;
+  double alglib_kkt_max = 0.0;
+  double max_rel_dv = 0.0, max_rel_df0 = 0.0, max_rel_df1 = 0.0;
+};
+
+/// The oracle's lock threshold with rows: strict lexicographic order locks every constraint whose multiplier is
+/// positive beyond rounding (the solver: 1e-9 of its gradient scale). The box-only tests allow 1e-7, which lets a
+/// lower level buy its objective with a 1e-8 relative loss at a higher one; with rows such weakly active constraints
+/// are common (a hand row lies in the CLIK rows' span, so the CLIK multipliers spread over rows and bounds), and
+/// the looser threshold then grades the strict answer as non-stationary.
+constexpr double kRowLockRel = 1e-9;
+
+double row_violation(const WholeBodyHqpProblem& p, const Eigen::Matrix<double, 10, 1>& x) {
+  double v = 0.0;
+  for (int i = 0; i < p.row_count; ++i) v += std::pow(std::max(0.0, p.c.row(i).dot(x) - p.d(i)), 2);
+  return v;
+}
+
+void run_row_family(RowFamily rf, int count, std::uint64_t seed, RowTally& t) {
+  Generator gen(seed);
+  WholeBodyHqp ours;
+  Settings st;
+  st.warm_start = false;
+  ASSERT_EQ(ours.configure(st), Status::kOk);
+  AlglibHqpRows<10, 6, 10, WholeBodyHqpProblem::kMaxRows> alg;
+  AlglibHqpRows<10, 6, 10, WholeBodyHqpProblem::kMaxRows>::Out ao;
+  for (int k = 0; k < count; ++k) {
+    Sample smp = gen.next(k % 3 == 0 ? Family::kSaturated : Family::kReachable);
+    add_rows(gen, smp.p, rf);
+    WholeBodyHqpResult r;
+    ASSERT_EQ(ours.solve(smp.p, r), Status::kOk);
+    ++t.problems;
+    t.rows_active += r.active_rows > 0 ? 1 : 0;
+    t.rows_infeasible += r.flags.rows_infeasible ? 1 : 0;
+    if (r.outcome != Outcome::kOptimal) {  // iteration limit: a feasible, flagged, not-optimal answer
+      ++t.ours_not_optimal;
+      continue;
+    }
+    const KktReport ko = check_kkt(smp.p, r.x, false, kRowLockRel);
+    t.our_kkt_max = std::max(t.our_kkt_max, ko.worst());
+    t.our_primal_max = std::max(t.our_primal_max, ko.primal);
+    alg.solve(smp.p, ao);
+    if (ao.term_r <= 0 || ao.term0 <= 0 || ao.term1 <= 0) ++t.alglib_failed;
+    const KktReport ka = check_kkt(smp.p, ao.x1, false, kRowLockRel);
+    t.alglib_kkt_max = std::max(t.alglib_kkt_max, ka.worst());
+    const auto& l0 = smp.p.level<0>();
+    const auto& l1 = smp.p.level<1>();
+    const double ours_t[3] = {r.row_violation, r.objective[0], r.objective[1]};
+    const double alg_t[3] = {row_violation(smp.p, ao.x1), (l0.a * ao.x1 - l0.b).squaredNorm(),
+                             (l1.a * ao.x1 - l1.b).squaredNorm()};
+    const double floors[3] = {1e-12 * (1.0 + smp.p.d.head(smp.p.row_count).squaredNorm()),
+                              1e-12 * (1.0 + l0.b.squaredNorm()), 1e-12 * (1.0 + l1.b.squaredNorm())};
+    double* rel[3] = {&t.max_rel_dv, &t.max_rel_df0, &t.max_rel_df1};
+    int first_diff = -1;
+    for (int q = 0; q < 3 && first_diff < 0; ++q) {
+      *rel[q] = std::max(*rel[q], std::fabs(ours_t[q] - alg_t[q]) / std::max({ours_t[q], alg_t[q], floors[q]}));
+      if (!agree(ours_t[q], alg_t[q], floors[q])) first_diff = q;
+    }
+    if (first_diff < 0) continue;
+    ++t.disagree;
+    // Lexicographically worse: a strictly larger objective (any amount) at the first level where the two are not
+    // equal to rounding, as in run_family (ALGLIB's slightly violated rows buy a lower f0).
+    bool alg_lex_worse = false;
+    for (int q = 0; q < 3; ++q) {
+      if (alg_t[q] > ours_t[q] * (1.0 + 1e-14) + 1e-300) {
+        alg_lex_worse = true;
+        break;
+      }
+      if (!agree(ours_t[q], alg_t[q], floors[q])) break;
+    }
+    const bool alg_off = ka.primal > 1e-9 || (ko.worst() <= 1e-9 && (ka.worst() > 10.0 * ko.worst() || alg_lex_worse));
+    if (alg_off) {
+      ++t.alglib_worse;
+    } else {
+      ++t.ours_worse;
+      std::printf("  ours off on %s problem %d: (v, f0, f1) ours (%.17g, %.17g, %.17g) ALGLIB (%.17g, %.17g, %.17g), "
+                  "our KKT %.2e, ALGLIB KKT %.2e\n",
+                  to_string(rf), k, ours_t[0], ours_t[1], ours_t[2], alg_t[0], alg_t[1], alg_t[2], ko.worst(),
+                  ka.worst());
+    }
+  }
+  std::printf("[%s] problems %d | ours: not optimal %d, max rel KKT %.2e, box violation %.1e, with active rows %d, "
+              "infeasible %d | ALGLIB: failed %d, max rel KKT %.2e | disagreements (1e-6 rel) %d -> ALGLIB worse %d, "
+              "ours worse %d | max rel d(violation) %.2e, df0 %.2e, df1 %.2e\n",
+              to_string(rf), t.problems, t.ours_not_optimal, t.our_kkt_max, t.our_primal_max, t.rows_active,
+              t.rows_infeasible, t.alglib_failed, t.alglib_kkt_max, t.disagree, t.alglib_worse, t.ours_worse,
+              t.max_rel_dv, t.max_rel_df0, t.max_rel_df1);
+}
+
+/// `max_limited`: answers allowed to end at Settings::max_iterations (60, the project's setting; they are feasible and
+/// flagged, and left out of the comparison).
+void expect_rows_agree(const RowTally& t, int max_limited = 0) {
+  EXPECT_LE(t.ours_not_optimal, max_limited);
+  EXPECT_LE(t.our_kkt_max, 1e-9);
+  EXPECT_LE(t.our_primal_max, 0.0);
+  EXPECT_EQ(t.ours_worse, 0);
+}
+
+TEST(HqpVsAlglib, WithFeasibleActiveRowsAgreesOrIsKktBetter) {
+  RowTally t;
+  run_row_family(RowFamily::kFeasibleActive, 3000, 0xA19'0011ULL, t);
+  expect_rows_agree(t);
+  EXPECT_GT(t.rows_active, 1500);
+  EXPECT_EQ(t.rows_infeasible, 0);
+}
+
+TEST(HqpVsAlglib, WithInfeasibleRowsAgreesOnTheMinimalViolationAndTheLevelsBelowIt) {
+  RowTally t;
+  run_row_family(RowFamily::kInfeasible, 3000, 0xA19'0012ULL, t);
+  expect_rows_agree(t, 3);  // seen: 1 in 3000 (15 rows, a contradictory pair) zig-zags through the row level
+  EXPECT_EQ(t.rows_infeasible, t.problems);
+}
+
+TEST(HqpVsAlglib, WithDependentRowsAgreesOrIsKktBetter) {
+  RowTally t;
+  run_row_family(RowFamily::kDegenerate, 3000, 0xA19'0013ULL, t);
+  expect_rows_agree(t);
+}
+
+TEST(HqpVsAlglib, WithInactiveRowsAgreesOrIsKktBetter) {
+  RowTally t;
+  run_row_family(RowFamily::kInactive, 1000, 0xA19'0014ULL, t);
+  expect_rows_agree(t);
+  EXPECT_EQ(t.rows_active, 0);
 }
 
 }  // namespace

@@ -214,14 +214,14 @@ inline KktReport check_kkt(const std::vector<std::pair<Eigen::MatrixXd, Eigen::V
 
 /// Convenience for a two-level Problem (optionally with the tie-break level).
 template <typename P>
-KktReport check_kkt(const P& p, const Eigen::VectorXd& x, bool with_tie_break) {
+KktReport check_kkt(const P& p, const Eigen::VectorXd& x, bool with_tie_break, double lock_rel = 1e-7) {
   std::vector<std::pair<Eigen::MatrixXd, Eigen::VectorXd>> lv;
   lv.emplace_back(p.template level<0>().a, p.template level<0>().b);
   if constexpr (P::kLevels > 1) lv.emplace_back(p.template level<1>().a, p.template level<1>().b);
   if (with_tie_break) lv.emplace_back(Eigen::MatrixXd::Identity(P::kVars, P::kVars), p.x_tie);
   const Eigen::MatrixXd c = p.c.topRows(p.row_count);
   const Eigen::VectorXd d = p.d.head(p.row_count);
-  return check_kkt(lv, p.lo, p.hi, c, d, x);
+  return check_kkt(lv, p.lo, p.hi, c, d, x, lock_rel);
 }
 
 }  // namespace wbl::hqp::testing
