@@ -3,6 +3,11 @@
 /// HQP-vs-ALGLIB program (`wbl bench` runs it with --json).
 ///   cold: independent random problems (reachable / saturated families of wbl/bench/hqp_problem_gen.hpp), each
 ///         solved without warm start;
+///   cold with rows: the same problems plus damper-shaped inequality rows (wbl/bench/hqp_row_problem_gen.hpp):
+///         "rows-scene" (the controller beside a table: TCP and flange rows against the top, a base corner pair
+///         against a wall, mostly active), "rows-active" (1-16 feasible rows cutting the box-only answer) and
+///         "rows-infeas" (a row set no point of the box meets); every third problem saturated.
+///         ALGLIB is not run on them (its wrapper has no rows); the yardstick is the same run's nullspace_qr;
 ///   warm: the sequence of problems the controller builds along a shipped scenario (default: the reactive
 ///         pick-and-place, 31 k ticks, simulator in the loop), solved in order with the warm start as in the 1 kHz
 ///         loop (ALGLIB: each tick a fresh two-level solve, as the paper does). Without the simulator build, a
@@ -10,7 +15,7 @@
 /// Per solver and set: median / p99 / p99.9 / max in microseconds, as the per-problem minimum over R repeats
 /// (noise-robust against a shared machine) and raw (every single timing).
 ///
-/// Usage: wbl_bench_hqp [--cold N] [--ticks N] [--repeats R] [--seed S] [--no-alglib]
+/// Usage: wbl_bench_hqp [--cold N] [--ticks N] [--repeats R] [--seed S] [--no-alglib] [--no-rows]
 ///                      [--scenario FILE]   warm set: the controller's problems along this scenario (.scn)
 ///                      [--synthetic]       warm set: the synthetic trajectory (--ticks long)
 ///                      [--sequence FILE]   warm set read from FILE
@@ -43,6 +48,7 @@
 #include "wbl/bench/hqp_alglib.hpp"
 #endif
 #include "wbl/bench/hqp_problem_gen.hpp"
+#include "wbl/bench/hqp_row_problem_gen.hpp"
 #include "wbl/hqp/hqp.hpp"
 #if defined(WBL_HQP_BENCH_SCENARIO)
 #include <memory>
@@ -287,7 +293,7 @@ static int run(int argc, char** argv) {
   std::uint64_t seed = 0xBE7C4ULL;
   bool with_alglib = true;
   std::string seq_in, seq_out, scenario, warm_name = "warm-traj";
-  bool synthetic = false, json = false;
+  bool synthetic = false, json = false, with_rows = true;
   int json_problems = 2000;
 #if defined(WBL_HQP_BENCH_SCENARIO)
   scenario = WBL_DEFAULT_SCENARIO;
@@ -305,6 +311,7 @@ static int run(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--json") == 0) json = true;
     else if (std::strcmp(argv[i], "--synthetic") == 0) synthetic = true;
     else if (std::strcmp(argv[i], "--no-alglib") == 0) with_alglib = false;
+    else if (std::strcmp(argv[i], "--no-rows") == 0) with_rows = false;
     else {
       std::fprintf(stderr, "unknown argument %s\n", argv[i]);
       return 2;
@@ -321,6 +328,23 @@ static int run(int argc, char** argv) {
     v.reserve(static_cast<std::size_t>(cold_n));
     for (int k = 0; k < cold_n; ++k) v.push_back(gen.next(f).p);
     sets.emplace_back(std::string("cold-") + to_string(f), std::move(v));
+  }
+  const std::size_t box_sets = sets.size();
+  if (with_rows) {
+    for (RowFamily rf : {RowFamily::kDamperScene, RowFamily::kFeasibleActive, RowFamily::kInfeasible}) {
+      Generator gen(seed + 100u + static_cast<std::uint64_t>(rf));
+      std::vector<WholeBodyHqpProblem> v;
+      v.reserve(static_cast<std::size_t>(cold_n));
+      for (int k = 0; k < cold_n; ++k) {
+        Sample smp = gen.next(k % 3 == 0 ? Family::kSaturated : Family::kReachable);
+        add_rows(gen, smp.p, rf);
+        v.push_back(smp.p);
+      }
+      const char* name = rf == RowFamily::kDamperScene ? "rows-scene"
+                         : rf == RowFamily::kFeasibleActive ? "rows-active"
+                                                             : "rows-infeas";
+      sets.emplace_back(name, std::move(v));
+    }
   }
   std::vector<WholeBodyHqpProblem> seq;
   if (!seq_in.empty()) {
@@ -352,12 +376,15 @@ static int run(int argc, char** argv) {
   std::printf("\n| set        | solver           | stat     | median   | p99      | p99.9    | max       | mean     |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   std::vector<std::string> notes;
-  const auto run = [&](const std::string& name, const std::vector<WholeBodyHqpProblem>& set, bool warm) {
+  double yardstick_median = 0.0;
+  const auto run = [&](const std::string& name, const std::vector<WholeBodyHqpProblem>& set, bool warm,
+                       bool alglib_applies) {
     WholeBodyHqp ours;
     Settings st;
     st.warm_start = warm;
     if (ours.configure(st) != wbl::Status::kOk) std::abort();
     WholeBodyHqpResult r;
+    long with_active_rows = 0;
     Timing to = time_set(
         set, repeats,
         [&](const WholeBodyHqpProblem& p, Timing& t, bool first) {
@@ -365,6 +392,7 @@ static int run(int argc, char** argv) {
           if (first) {
             t.iterations += r.iterations;
             t.not_optimal += r.outcome == Outcome::kOptimal ? 0 : 1;
+            with_active_rows += r.active_rows > 0 ? 1 : 0;
           }
         },
         true, [&] { ours.reset_warm_start(); });
@@ -372,11 +400,18 @@ static int run(int argc, char** argv) {
     row(name.c_str(), lbl, "min-of-R", stats(to.min_us));
     row(name.c_str(), lbl, "raw", stats(to.raw_us));
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%s %s: mean iterations %.2f, not optimal %d", name.c_str(), lbl,
-                  static_cast<double>(to.iterations) / static_cast<double>(set.size()), to.not_optimal);
+    std::snprintf(buf, sizeof buf, "%s %s: mean iterations %.2f, not optimal %d, with active rows %ld", name.c_str(),
+                  lbl, static_cast<double>(to.iterations) / static_cast<double>(set.size()), to.not_optimal,
+                  with_active_rows);
     notes.emplace_back(buf);
+    const double med = stats(to.min_us).median;
+    if (!warm && yardstick_median > 0.0) {
+      std::snprintf(buf, sizeof buf, "%s %s: cold median / nullspace_qr median = %.2f", name.c_str(), lbl,
+                    med / yardstick_median);
+      notes.emplace_back(buf);
+    }
 #if defined(WBL_HQP_BENCH_ALGLIB)
-    if (with_alglib) {
+    if (with_alglib && alglib_applies) {
       AlglibHqp<10, 6, 10> alg;
       AlglibHqp<10, 6, 10>::Out ao;
       Timing ta = time_set(
@@ -386,6 +421,7 @@ static int run(int argc, char** argv) {
     }
 #else
     (void)with_alglib;
+    (void)alglib_applies;
 #endif
   };
   {
@@ -398,12 +434,13 @@ static int run(int argc, char** argv) {
           benchmark::DoNotOptimize(x);
         },
         false, [] {});
+    yardstick_median = stats(tn.min_us).median;
     row(sets.front().first.c_str(), "nullspace_qr", "min-of-R", stats(tn.min_us));
     notes.emplace_back("nullspace_qr: both levels, no bounds (the machine yardstick: unavoidable linear algebra)");
   }
-  for (const auto& [name, set] : sets) run(name, set, false);
-  run(warm_name, seq, true);
-  run(warm_name, seq, false);  // the same sequence solved cold, for the warm-start gain
+  for (std::size_t k = 0; k < sets.size(); ++k) run(sets[k].first, sets[k].second, false, k < box_sets);
+  run(warm_name, seq, true, true);
+  run(warm_name, seq, false, true);  // the same sequence solved cold, for the warm-start gain
   std::printf("\n");
   for (const auto& n : notes) std::printf("%s\n", n.c_str());
   return 0;

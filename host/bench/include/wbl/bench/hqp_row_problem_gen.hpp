@@ -11,7 +11,10 @@
 ///   kInfeasible:     as kFeasibleActive plus one or two rows no point of the box meets (a row beyond the box's
 ///                    reach, or a contradictory pair c x <= e - g, -c x <= -e - g);
 ///   kDegenerate:     as kFeasibleActive with dependent rows: exact and scaled duplicates and sums of two rows;
-///   kInactive:       every row far from binding (the rows are present, the answer is the box-only one).
+///   kInactive:       every row far from binding (the rows are present, the answer is the box-only one);
+///   kDamperScene:    the controller's scene beside a table: two hand rows (TCP and flange against the table top,
+///                    normals near up) and a base corner pair (one wall normal, two levers), margins within 15 % of
+///                    each row's range over the box, so most are active at the answer.
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -20,7 +23,7 @@
 
 namespace wbl::hqp::testing {
 
-enum class RowFamily : int { kFeasibleActive = 0, kInfeasible = 1, kDegenerate = 2, kInactive = 3 };
+enum class RowFamily : int { kFeasibleActive = 0, kInfeasible = 1, kDegenerate = 2, kInactive = 3, kDamperScene = 4 };
 
 inline const char* to_string(RowFamily f) {
   switch (f) {
@@ -28,6 +31,7 @@ inline const char* to_string(RowFamily f) {
     case RowFamily::kInfeasible: return "rows-infeasible";
     case RowFamily::kDegenerate: return "rows-degenerate";
     case RowFamily::kInactive: return "rows-inactive";
+    case RowFamily::kDamperScene: return "rows-damper-scene";
   }
   return "?";
 }
@@ -58,8 +62,37 @@ inline Eigen::Matrix<double, 1, 10> damper_row(Generator& g, const Jac& j) {
   return c;
 }
 
+/// The kDamperScene rows (see the file comment), feasible at a point x_s of the box.
+inline void add_damper_scene_rows(Generator& g, WholeBodyHqpProblem& p) {
+  Vec10 xs;
+  for (int i = 0; i < 10; ++i) xs(i) = p.lo(i) + g.uni(0, 1) * (p.hi(i) - p.lo(i));
+  p.c.setZero();
+  p.d.setZero();
+  const auto& j = p.level<0>().a;
+  for (int i = 0; i < 2; ++i) {
+    Eigen::Vector3d n(0.05 * g.gauss(), 0.05 * g.gauss(), 1.0);
+    n.normalize();
+    p.c.row(i) = -(n.transpose() * j.topRows<3>());
+  }
+  const double a = g.uni(-M_PI, M_PI);
+  for (int i = 2; i < 4; ++i) {
+    p.c(i, 0) = -std::cos(a);
+    p.c(i, 1) = -std::sin(a);
+    p.c(i, 2) = i == 2 ? -0.3 : 0.3;  // the two corners of the face toward the wall [m]
+  }
+  for (int i = 0; i < 4; ++i) {
+    const auto [mn, mx] = row_range(p.c.row(i), p.lo, p.hi);
+    p.d(i) = p.c.row(i).dot(xs) + g.uni(0, 0.15) * (mx - mn);
+  }
+  p.row_count = 4;
+}
+
 /// Fills p.c, p.d, p.row_count (1..16 rows) for the family; `p` already holds the levels and the box.
 inline void add_rows(Generator& g, WholeBodyHqpProblem& p, RowFamily f) {
+  if (f == RowFamily::kDamperScene) {
+    add_damper_scene_rows(g, p);
+    return;
+  }
   constexpr int kCap = WholeBodyHqpProblem::kMaxRows;
   const int m = std::min(kCap, 1 + static_cast<int>(g.uni(0, kCap)));
   Vec10 xs;
