@@ -385,6 +385,8 @@ static int run(int argc, char** argv) {
     if (ours.configure(st) != wbl::Status::kOk) std::abort();
     WholeBodyHqpResult r;
     long with_active_rows = 0;
+    long rows_present = 0;
+    for (const auto& p : set) rows_present += p.row_count > 0 ? 1 : 0;
     Timing to = time_set(
         set, repeats,
         [&](const WholeBodyHqpProblem& p, Timing& t, bool first) {
@@ -400,9 +402,9 @@ static int run(int argc, char** argv) {
     row(name.c_str(), lbl, "min-of-R", stats(to.min_us));
     row(name.c_str(), lbl, "raw", stats(to.raw_us));
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%s %s: mean iterations %.2f, not optimal %d, with active rows %ld", name.c_str(),
-                  lbl, static_cast<double>(to.iterations) / static_cast<double>(set.size()), to.not_optimal,
-                  with_active_rows);
+    std::snprintf(buf, sizeof buf, "%s %s: mean iterations %.2f, not optimal %d, with rows %ld, with active rows %ld",
+                  name.c_str(), lbl, static_cast<double>(to.iterations) / static_cast<double>(set.size()),
+                  to.not_optimal, rows_present, with_active_rows);
     notes.emplace_back(buf);
     const double med = stats(to.min_us).median;
     if (!warm && yardstick_median > 0.0) {

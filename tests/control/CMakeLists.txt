@@ -11,7 +11,7 @@ if(WBL_TEST_ORACLES)  # no arm64 KDL for the cross build (tools/ci/tiers/30-aarc
     wbl_missing_dependency("gravity_test" "Orocos KDL (liborocos-kdl-dev, pkg-config)")
   endif()
 endif()
-wbl_add_gtest(controller_test SOURCES controller_test.cpp controller_config_error_test.cpp control_parts_test.cpp level2_target_test.cpp base_obstacle_box_test.cpp LIBS wbl::fw_control)
+wbl_add_gtest(controller_test SOURCES controller_test.cpp controller_config_error_test.cpp control_parts_test.cpp level2_target_test.cpp base_obstacle_box_test.cpp controller_arm_rows_test.cpp LIBS wbl::fw_control)
 target_include_directories(controller_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Velocity-damper collision rows (world distances, finite differences, closed-loop kinematic runs).
 wbl_add_gtest(collision_rows_test SOURCES collision_rows_test.cpp LIBS wbl::fw_control)

@@ -64,11 +64,18 @@ Problem finite_problem(const Eigen::MatrixBase<Derived>& v) noexcept {
 
 Problem component_problem(Status s) noexcept { return ok(s) ? Problem::kNone : Problem::kRejected; }
 
-/// The collision rows the controller builds: `collision.mount` replaced by `mount`, base rows only.
+/// The base rows the controller builds: `collision.mount` replaced by `mount`, base rows only.
 CollisionRowsConfig collision_config(const ControllerConfig& c) noexcept {
   CollisionRowsConfig collision = c.collision;
   collision.mount = c.mount;
-  collision.arm_points = false;  // only base rows become HQP limits (base_obstacle_box.hpp): build no others
+  collision.arm_points = false;  // the base rows tighten the base box (base_obstacle_box.hpp): build no others
+  return collision;
+}
+
+/// The arm-point rows' builder: the same with the arm points on.
+CollisionRowsConfig arm_collision_config(const ControllerConfig& c) noexcept {
+  CollisionRowsConfig collision = collision_config(c);
+  collision.arm_points = true;
   return collision;
 }
 
@@ -200,7 +207,8 @@ Status Controller::configure(const ControllerConfig& c, ControllerConfigError* e
   if (e.problem != Problem::kNone) return Status::kInvalidConfig;
 
   config_ = c;
-  (void)collision_.configure(collision_config(c));  // validated above
+  (void)collision_.configure(collision_config(c));          // validated above
+  (void)arm_collision_.configure(arm_collision_config(c));  // the same checks (arm_points is not checked)
   // The box's velocity and acceleration limits with the margin, once here rather than every tick.
   const double keep = 1.0 - c.limit_margin;
   box_limits_ = c.limits;
@@ -328,6 +336,7 @@ Status Controller::step_impl(const ControllerInput& in, ControllerOutput& out) n
   // 5. One box per joint; the base's tightened by the obstacle dampers.
   set_joint_box(f);
   add_base_obstacle_limits(in, t, out);
+  add_arm_point_rows(in, t, out);
   // 6. HQP -> dq* (a failed solve is a safe stop), then q* += dq* dt.
   if (const Status solve_status = solve_hqp(out); !ok(solve_status)) {
     write_safe_command(in, true, out);
@@ -508,6 +517,25 @@ void Controller::add_base_obstacle_limits(const ControllerInput& in, const Tick&
   problem_.hi.head<kBaseDof>() = hi;
   out.base_obstacle_rows = br.rows_applied;
   out.faults.obstacle_braking_short = br.short_of_braking;
+}
+
+void Controller::add_arm_point_rows(const ControllerInput& in, const Tick& t, ControllerOutput& out) noexcept {
+  // Arm-point dampers as HQP rows C dq <= d (same dq = [world-frame base rates, arm rates] as the HQP), from the
+  // measured pose. The base rows of this build are left to add_base_obstacle_limits (the box).
+  problem_.row_count = 0;
+  out.arm_point_rows = 0;
+  if (!config_.arm_point_rows || config_.obstacles.count <= 0) return;
+  const BaseVec base_pose(in.base.x, in.base.y, in.base.yaw);
+  if (!ok(arm_collision_.build(base_pose, t.frames, config_.obstacles, arm_collision_rows_))) return;
+  int n = 0;
+  for (int i = 0; i < arm_collision_rows_.count; ++i) {
+    if (arm_collision_rows_.info[to_index(i)].body == CollisionBody::kBase) continue;
+    problem_.c.row(n) = arm_collision_rows_.c.row(i);
+    problem_.d.coeffRef(n) = arm_collision_rows_.d.coeff(i);
+    ++n;
+  }
+  problem_.row_count = n;
+  out.arm_point_rows = n;
 }
 
 Status Controller::solve_hqp(ControllerOutput& out) noexcept {

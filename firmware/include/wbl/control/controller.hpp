@@ -141,12 +141,18 @@ struct ControllerConfig {
   /// (wbl/model/plausibility.hpp); the skill gives its room (skill::skill_workspace). Finite, min < max.
   Workspace workspace{};
 
-  /// Obstacles the base footprint keeps clear of (frame W; none by default). Each footprint corner near an
-  /// obstacle gets a velocity damper (collision.base: influence, security distance, gain) that bounds the base
-  /// joints in the HQP box (base_obstacle_box.hpp), so the EE task is solved with the base kept clear.
+  /// Obstacles the robot keeps clear of (frame W; none by default). Each footprint corner near an obstacle gets a
+  /// velocity damper (collision.base: influence, security distance, gain) that bounds the base joints in the HQP
+  /// box (base_obstacle_box.hpp), so the EE task is solved with the base kept clear; the arm points' dampers are
+  /// HQP rows (arm_point_rows below).
   world::ObstacleMap obstacles{};
-  /// Footprint and dampers; `collision.mount` is replaced by `mount`, and only base rows are built.
+  /// Footprint and dampers; `collision.mount` is replaced by `mount`. The base rows always tighten the base box.
   CollisionRowsConfig collision{};
+  /// The arm points' dampers (collision.points: elbow, wrist centre, link7, flange, hand TCP against tables, and
+  /// walls if collision.points_vs_walls) as general inequality rows at the HQP's highest priority, above the EE
+  /// task (wbl/hqp/hqp.hpp): the hand slows to a stop at the security distance above a table top whatever the
+  /// reference asks. Off: no arm rows (the box-only HQP, as before these rows existed).
+  bool arm_point_rows = true;
 
   [[nodiscard]] static Mat3 default_ee_rotation() noexcept;  ///< hand TCP orientation at q_a,init, base yaw 0
   [[nodiscard]] static ArmVec ready_posture() noexcept;      ///< libfranka ready pose
@@ -215,6 +221,7 @@ struct ControllerOutput {
   double level1_residual = 0.0;             ///< ||J dq* - v1||^2
   Vec3 ee_position = Vec3::Zero();          ///< measured EE position [m]
   int base_obstacle_rows = 0;               ///< obstacle dampers that bounded the base this tick
+  int arm_point_rows = 0;                   ///< arm-point dampers passed to the HQP as rows this tick
   ArmVec gravity = ArmVec::Zero();          ///< g_a(q) [Nm] at the measured (or held) arm position
 };
 
@@ -263,6 +270,7 @@ class Controller {
   [[nodiscard]] double level2_row(int i, double weight, double error, double goal_rate) const noexcept;
   void set_joint_box(ControllerFaults& f) noexcept;
   void add_base_obstacle_limits(const ControllerInput& in, const Tick& t, ControllerOutput& out) noexcept;
+  void add_arm_point_rows(const ControllerInput& in, const Tick& t, ControllerOutput& out) noexcept;
   [[nodiscard]] Status solve_hqp(ControllerOutput& out) noexcept;
   void integrate() noexcept;
   void write_arm_command(const ControllerInput& in, const Tick& t, ControllerOutput& out) const noexcept;
@@ -284,8 +292,12 @@ class Controller {
   bool base_reference_primed_ = false;
   ArmVec last_good_arm_q_ = ArmVec::Zero();
   bool have_good_arm_q_ = false;
-  CollisionRowBuilder collision_{};
+  CollisionRowBuilder collision_{};  ///< base rows only (the box tightening)
   CollisionRows collision_rows_{};
+  /// Base and arm-point rows (the arm points' rows become HQP rows): a builder of its own, so the arm rows never
+  /// take the base rows' places in the capacity-limited buffer above.
+  CollisionRowBuilder arm_collision_{};
+  CollisionRows arm_collision_rows_{};
   hqp::WholeBodyHqp solver_{};
   hqp::WholeBodyHqpProblem problem_{};
   hqp::WholeBodyHqpResult result_{};
