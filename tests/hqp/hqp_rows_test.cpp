@@ -278,9 +278,9 @@ TEST(HqpRows, NanInARowOrARowCountOutOfRangeIsInvalidInput) {
   EXPECT_EQ(s.solve(bad, r), Status::kOk);
 }
 
-TEST(HqpRows, RowCountZeroIgnoresTheRowBlockAndReproducesTheBoxOnlySolverBitForBit) {
-  // FNV-1a of x, iterations and objectives over seeded problems (cold and warm, every family): the value the
-  // box-only solver (before the inequality rows existed) gives on this build's flags.
+/// FNV-1a of x, iterations and objectives over seeded problems (cold and warm, every family) with row_count = 0
+/// and the row block filled with NaN rows (`nan_rows`) or zero rows; false in *ok if a solve failed.
+std::uint64_t box_only_answers_hash(bool nan_rows, bool* ok) {
   std::uint64_t h = 1469598103934665603ULL;
   const auto mix = [&h](const void* p, std::size_t n) {
     const auto* b = static_cast<const unsigned char*>(p);
@@ -289,57 +289,46 @@ TEST(HqpRows, RowCountZeroIgnoresTheRowBlockAndReproducesTheBoxOnlySolverBitForB
       h *= 1099511628211ULL;
     }
   };
+  *ok = true;
   for (int warm = 0; warm < 2; ++warm) {
     WholeBodyHqp s;
     Settings st;
     st.warm_start = warm == 1;
-    ASSERT_EQ(s.configure(st), Status::kOk);
+    *ok = *ok && s.configure(st) == Status::kOk;
     WholeBodyHqpResult r;
     for (int f = 0; f < 3; ++f) {
       Generator g(1234u + static_cast<unsigned>(f));
       for (int k = 0; k < 3000; ++k) {
         Sample smp = g.next(static_cast<Family>(f));
-        smp.p.c.setConstant(std::numeric_limits<double>::quiet_NaN());  // ignored with row_count = 0
-        smp.p.d.setConstant(-1.0);
-        ASSERT_EQ(s.solve(smp.p, r), Status::kOk);
+        if (nan_rows) {
+          smp.p.c.setConstant(std::numeric_limits<double>::quiet_NaN());  // ignored with row_count = 0
+          smp.p.d.setConstant(-1.0);
+        } else {
+          smp.p.c.setZero();
+          smp.p.d.setZero();
+        }
+        *ok = *ok && s.solve(smp.p, r) == Status::kOk;
         mix(r.x.data(), sizeof(double) * 10);
         mix(&r.iterations, sizeof(int));
         mix(r.objective.data(), sizeof(double) * 2);
       }
     }
   }
+  return h;
+}
+
+TEST(HqpRows, RowCountZeroIgnoresTheRowBlockAndReproducesTheBoxOnlySolverBitForBit) {
+  bool ok_nan = false, ok_zero = false;
+  const std::uint64_t h = box_only_answers_hash(true, &ok_nan);
+  ASSERT_TRUE(ok_nan);
 #if defined(__x86_64__)
-  // The pinned value is the x86-64 build's (other targets' libm gives the generator other problems).
+  // The value the box-only solver (before the inequality rows existed) gives; the pinned value is the x86-64
+  // build's (other targets' libm gives the generator other problems).
   EXPECT_EQ(h, kBoxOnlyHash) << std::hex << h;
 #endif
-  // On every target: the row block's contents are ignored with row_count = 0 (NaN rows above against zero rows).
-  std::uint64_t h_zero = 1469598103934665603ULL;
-  const auto mix_zero = [&h_zero](const void* p, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) {
-      h_zero ^= b[i];
-      h_zero *= 1099511628211ULL;
-    }
-  };
-  for (int warm = 0; warm < 2; ++warm) {
-    WholeBodyHqp s;
-    Settings st;
-    st.warm_start = warm == 1;
-    ASSERT_EQ(s.configure(st), Status::kOk);
-    WholeBodyHqpResult r;
-    for (int f = 0; f < 3; ++f) {
-      Generator g(1234u + static_cast<unsigned>(f));
-      for (int k = 0; k < 3000; ++k) {
-        Sample smp = g.next(static_cast<Family>(f));
-        smp.p.c.setZero();
-        smp.p.d.setZero();
-        ASSERT_EQ(s.solve(smp.p, r), Status::kOk);
-        mix_zero(r.x.data(), sizeof(double) * 10);
-        mix_zero(&r.iterations, sizeof(int));
-        mix_zero(r.objective.data(), sizeof(double) * 2);
-      }
-    }
-  }
+  // On every target: the row block's contents are ignored with row_count = 0 (NaN rows against zero rows).
+  const std::uint64_t h_zero = box_only_answers_hash(false, &ok_zero);
+  ASSERT_TRUE(ok_zero);
   EXPECT_EQ(h, h_zero);
 }
 
