@@ -128,6 +128,64 @@ TEST(ReactiveReaching, EveryCheckPasses) { expect_verdict("reactive_reaching", {
 
 TEST(ReactiveReaching, EeReachesAllFourMovedTargetsWithin2cm) { expect_targets_reached("reactive_reaching", 4); }
 
+// The person's times are kept without a per-scenario clock rate: the skill's schedule (clock_schedule.hpp) keeps
+// each timed pick and place at its learned phase and slows the clock to meet them.
+TEST(ShippedScenarios, SetNoTuningKeysOnlyTheTaskTheyShow) {
+  for (const char* name : {"reactive_pick_and_place", "reactive_reaching", "ablation_with", "ablation_without"}) {
+    for (const SkillOverride& o : scenario(name).overrides) {
+      // A reaching skill (the paper's SoftHand) and the ablation's level 2 are the experiment, not a fix.
+      EXPECT_TRUE(o.key == "grasp" || o.key == "base_tracking") << name << " sets " << o.key << " = " << o.value;
+    }
+  }
+}
+
+TEST(ReactivePickAndPlace, TheTimedPickAndPlaceKeepTheirLearnedPhasesAtThePersonsTimes) {
+  const Done& d = run("reactive_pick_and_place");
+  const RunRecord r = d.runner->record();
+  int seen = 0;
+  for (const RunEvent& e : r.events) {
+    if (e.goal.role == hal::TargetRole::kPlace) {
+      EXPECT_EQ(e.goal.tau_via, r.task.tau_place) << "the demonstrated release";
+      EXPECT_NEAR(e.t_via, 28.0, 1e-6) << "due when the person wants it";
+      ++seen;
+    } else if (e.move_index == 1) {
+      EXPECT_TRUE(e.goal.pick);
+      EXPECT_EQ(e.goal.tau_via, r.task.tau_pick) << "the demonstrated grasp";
+      EXPECT_NEAR(e.t_via, 23.9, 1e-6);
+      ++seen;
+    }
+  }
+  EXPECT_EQ(seen, 2);
+  const Summary& s = d.summary;
+  EXPECT_NEAR(s.t_grasp, 23.9, 0.05);
+  EXPECT_GT(s.t_release, 27.5);
+  EXPECT_LT(s.t_release, 28.5);
+}
+
+TEST(ReactiveReaching, TheLastTargetPastTheSpanIsDueAtThePersonsTimeWithTheClockSlowedToGetThere) {
+  const Done& d = run("reactive_reaching");
+  const RunRecord r = d.runner->record();
+  const RunEvent* last = nullptr;
+  for (const RunEvent& e : r.events) {
+    if (e.move_index == 3) last = &e;
+  }
+  ASSERT_NE(last, nullptr);
+  EXPECT_EQ(last->goal.status, Status::kOk);
+  EXPECT_EQ(last->goal.tau_via, r.task.tau_end - skill::kReachSpanEndMargin);
+  EXPECT_NEAR(last->t_via, 31.7, 1e-6);
+  // The clock plays the last stretch slower and comes to rest at the via-point at the person's time.
+  double min_rate = 1.0, tau_at_via = -1.0;
+  for (std::size_t i = 0; i < r.log->size(); ++i) {
+    const TickRow row = (*r.log)[i];
+    if (row[k_t] > 26.0 && row[k_t] < 31.0) min_rate = std::min(min_rate, row[k_time_rate]);
+    if (tau_at_via < 0.0 && row[k_t] >= 31.7) tau_at_via = row[k_tau];
+  }
+  EXPECT_LT(min_rate, 0.7);
+  EXPECT_GT(min_rate, skill::kMinScheduleRate);
+  // It brakes into the hold point at rate_accel (reference_clock.hpp): 0.018 s of reference time short at 31.7 s.
+  EXPECT_NEAR(tau_at_via, last->goal.tau_via, 0.03);
+}
+
 TEST(Ablation, WithoutBaseTrackingTheYawStaysNearlyConstantWhileWithFollowsTheLearnedYaw) {
   const Summary& w = run("ablation_with").summary;
   const Summary& wo = run("ablation_without").summary;

@@ -1,5 +1,5 @@
 # The firmware skill step: its configuration and skill file, the goal and gripper policies, the step itself.
-wbl_add_gtest(skill_test SOURCES skill_file_test.cpp goal_policy_test.cpp gripper_policy_test.cpp skill_step_test.cpp reference_clock_test.cpp
+wbl_add_gtest(skill_test SOURCES skill_file_test.cpp goal_policy_test.cpp gripper_policy_test.cpp skill_step_test.cpp reference_clock_test.cpp clock_schedule_test.cpp
   route_overlay_test.cpp
               LIBS wbl::fw_skill)
 target_compile_definitions(skill_test PRIVATE WBL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -226,6 +226,88 @@ TEST_F(Policy, ALateAutomaticReachComesForwardToTheSpanEndMarginOrIsRefused) {
   EXPECT_EQ(r, GoalRefusal::kViaOutsideSpan);
 }
 
+TEST_F(Policy, ATimedPickAndPlaceKeepTheirLearnedPhasesDueAtThePersonsTimes) {
+  SkillConfig cfg;
+  ClockSchedule schedule;
+  schedule.reset(1.0);
+  PlannedGoal g;
+  GoalRefusal r = GoalRefusal::kNone;
+  // The place at t = 2 s, wanted by 28 s: the demonstrated release (tau 24), due at 28 s.
+  GoalContext c = ctx(2.0, 1.0);
+  c.schedule = &schedule;
+  ASSERT_EQ(plan_goal(obs(task().place_position + Vec3(0.05, 0.0, 0.0), hal::TargetIntent::kDefault, 28.0,
+                          hal::TargetRole::kPlace),
+                      c, cfg, task(), task().place_position, mkmp(), placement(), g, &r),
+            Status::kOk)
+      << to_string(r);
+  EXPECT_EQ(g.goal.t_via, task().tau_place);
+  ASSERT_TRUE(g.due_given);
+  EXPECT_EQ(g.due, obs(Vec3::Zero(), hal::TargetIntent::kDefault, 28.0).via_time);
+  schedule.set(kPlaceGoalId, g.due, g.goal.t_via);
+  // The pick at t = 15 s (tau 14.2 on the place's schedule), wanted by 23 s: the demonstrated grasp (tau 18), due at
+  // 23 s; the contact velocity is given at the rate the clock then plays at, (18 - tau_now) / 8 s.
+  c = ctx(15.0, 1.0);
+  c.tau_now = 2.0 + (24.0 - 2.0) / 26.0 * 13.0;
+  c.tau_anchor = c.tau_now + 1e-3;
+  c.schedule = &schedule;
+  ASSERT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 0.9), hal::TargetIntent::kPick, 23.0), c, cfg, task(), task().pick_position,
+                      mkmp(), placement(), g, &r),
+            Status::kOk)
+      << to_string(r);
+  EXPECT_TRUE(g.pick);
+  EXPECT_EQ(g.goal.t_via, task().tau_pick);
+  ASSERT_TRUE(g.due_given);
+  const double rate_at_pick = (task().tau_pick - c.tau_now) / 8.0;
+  EXPECT_LT((g.goal.ee_velocity - task().contact_velocity / rate_at_pick).norm(), 1e-9);
+  // Wanted sooner than the schedule reaches the grasp: the pick is timed on the schedule, with no due point.
+  ASSERT_EQ(plan_goal(obs(Vec3(2.2, 0.6, 0.9), hal::TargetIntent::kPick, 17.0), c, cfg, task(), task().pick_position,
+                      mkmp(), placement(), g, &r),
+            Status::kOk);
+  EXPECT_FALSE(g.due_given);
+  EXPECT_NEAR(g.goal.t_via, schedule.tau_at(c.now, c.tau_now, obs(Vec3::Zero(), {}, 17.0).via_time), 1e-12);
+  EXPECT_LT(g.goal.t_via, task().tau_pick);
+}
+
+TEST_F(Policy, ATimedReachPastTheSpanEndComesToItsMarginDueAtThePersonsTimeOrIsRefusedWhenFarTooLate) {
+  SkillConfig reaching;
+  reaching.grasp = false;
+  ClockSchedule schedule;
+  schedule.reset(1.0);
+  PlannedGoal g;
+  GoalRefusal r = GoalRefusal::kNone;
+  GoalContext c = ctx(21.0, 1.0);
+  c.schedule = &schedule;
+  const Vec3 p(2.2, 0.6, 0.9);
+  // Within the span at the nominal rate: the nominal mapping, no due point.
+  ASSERT_EQ(plan_goal(obs(p, hal::TargetIntent::kReach, 23.0), c, reaching, task(), task().pick_position, mkmp(),
+                      placement(), g, &r),
+            Status::kOk);
+  EXPECT_EQ(g.goal.t_via, c.tau_now + 2.0);
+  EXPECT_FALSE(g.due_given);
+  // 28 s would be tau 28, past the span (26 s): kReachSpanEndMargin before its end, due at 28 s.
+  ASSERT_EQ(plan_goal(obs(p, hal::TargetIntent::kReach, 28.0), c, reaching, task(), task().pick_position, mkmp(),
+                      placement(), g, &r),
+            Status::kOk)
+      << to_string(r);
+  EXPECT_EQ(g.goal.t_via, task().tau_end - kReachSpanEndMargin);
+  ASSERT_TRUE(g.due_given);
+  EXPECT_EQ(g.due, obs(p, hal::TargetIntent::kReach, 28.0).via_time);
+  // 60 s would play the last 4 s of the span over 39 s, below kMinScheduleRate: refused, and named.
+  g.goal.t_via = -42.0;
+  EXPECT_EQ(plan_goal(obs(p, hal::TargetIntent::kReach, 60.0), c, reaching, task(), task().pick_position, mkmp(),
+                      placement(), g, &r),
+            Status::kOutOfDomain);
+  EXPECT_EQ(r, GoalRefusal::kViaOutsideSpan);
+  EXPECT_EQ(g.goal.t_via, -42.0) << "the output is untouched";
+  // Past the margin already: nothing left to slow down to.
+  c = ctx(25.5, 1.0);
+  c.schedule = &schedule;
+  EXPECT_EQ(plan_goal(obs(p, hal::TargetIntent::kReach, 30.0), c, reaching, task(), task().pick_position, mkmp(),
+                      placement(), g, &r),
+            Status::kOutOfDomain);
+  EXPECT_EQ(r, GoalRefusal::kViaOutsideSpan);
+}
+
 TEST_F(Policy, ATargetBeyondAWallInsideTheRoomIsRefusedAsUnreachableWithTheReason) {
   // The paper's lab with a partition wall x in [2.5, 2.7] m, y in [-2.5, 0] m (inside the room, so inside the
   // skill's workspace). A target 0.9 m behind it could be "reached" from a clear pose on the far side; from the

@@ -18,6 +18,51 @@ namespace {
   return std::sqrt((a.x() - b.x()) * (a.x() - b.x()) + (a.y() - b.y()) * (a.y() - b.y()) + yaw * yaw);
 }
 
+/// [-] d tau / d t where the reference clock passes tau_via: the schedule's rate there (with the goal's own due
+/// point, if it sets one), the nominal rate without a schedule.
+[[nodiscard]] double rate_at_via(const GoalContext& ctx, const PlannedGoal& g, double tau_via) noexcept {
+  if (ctx.schedule == nullptr) return ctx.time_rate;
+  ClockSchedule with = *ctx.schedule;
+  if (g.due_given) with.set(g.goal.id, g.due, tau_via);
+  return with.rate_at_tau(ctx.now, ctx.tau_now, tau_via);
+}
+
+/// The reference time of a goal the person timed (clock_schedule.hpp): the learned phase for a pick or a place,
+/// due at the person's time, when the schedule reaches that phase no earlier than the person's time; a reach whose
+/// time maps past kReachSpanEndMargin before the span end comes to that margin, due at the person's time; else the
+/// schedule's reference time at the person's time. kOutOfDomain with tau_via <= 0 for a time in the past, > 0 for
+/// one the learned span cannot be slowed to (kMinScheduleRate) or that breaks the order of the other due point.
+[[nodiscard]] Status timed_via(const hal::TargetObservation& obs, const GoalContext& ctx, const TaskKnowledge& task,
+                               bool pick, bool place, double& tau_via, PlannedGoal& g) noexcept {
+  tau_via = 0.0;
+  if (!(obs.via_time > ctx.now)) return Status::kOutOfDomain;
+  const double ahead = (static_cast<double>(obs.via_time) - static_cast<double>(ctx.now)) * 1e-6;  // [s] run time
+  if (ctx.schedule == nullptr) {
+    tau_via = ctx.tau_now + ctx.time_rate * ahead;
+    return Status::kOk;
+  }
+  const double scheduled = ctx.schedule->tau_at(ctx.now, ctx.tau_now, obs.via_time);
+  const double phase = pick ? task.tau_pick : place ? task.tau_place : -1.0;
+  double due_tau = -1.0;
+  if (phase >= 0.0 && phase < scheduled && phase - ctx.tau_anchor >= ctx.time_rate * kMinPickLead) {
+    due_tau = phase;
+  } else if (!pick && !place && scheduled > task.tau_end - kReachSpanEndMargin) {
+    due_tau = task.tau_end - kReachSpanEndMargin;
+  }
+  if (due_tau < 0.0) {
+    tau_via = scheduled;
+    return Status::kOk;
+  }
+  tau_via = due_tau;
+  if (!(due_tau > ctx.tau_anchor)) return Status::kOutOfDomain;
+  if ((due_tau - ctx.tau_now) / ahead < kMinScheduleRate) return Status::kOutOfDomain;
+  const int slot = place ? kPlaceGoalId : kObjectGoalId;
+  if (!ctx.schedule->keeps_order(slot, obs.via_time, due_tau)) return Status::kOutOfDomain;
+  g.due_given = true;
+  g.due = obs.via_time;
+  return Status::kOk;
+}
+
 }  // namespace
 
 Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, const SkillConfig& config,
@@ -52,7 +97,7 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
   }
   // Algorithm 1 step 1: has the desired EE position changed from what the reference encodes (or is it asked for
   // at a given time)?
-  g.changed = (target - encoded).norm() > kUnchangedTolerance || obs.via_time != 0;
+  g.changed = (target - encoded).norm() > kUnchangedTolerance || obs.via_time != 0 || ctx.tau_via_given > 0.0;
   g.goal.id = role == hal::TargetRole::kObject ? kObjectGoalId : kPlaceGoalId;
   g.goal.ee_position = target;
   if (!g.changed) {
@@ -62,10 +107,11 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
 
   // Via time in reference time.
   double tau_via = 0.0;
-  if (obs.via_time != 0) {
-    const double ahead = (static_cast<double>(obs.via_time) - static_cast<double>(ctx.now)) * 1e-6;  // [s] run time
-    tau_via = ctx.tau_now + ctx.time_rate * ahead;
-    if (!(tau_via > ctx.tau_anchor)) return refuse(Status::kOutOfDomain, GoalRefusal::kViaInPast);
+  if (ctx.tau_via_given > 0.0) {
+    tau_via = ctx.tau_via_given;  // the skill's own re-plan, already in reference time
+  } else if (obs.via_time != 0) {
+    const Status ts = timed_via(obs, ctx, task, g.pick, role == hal::TargetRole::kPlace, tau_via, g);
+    if (ts != Status::kOk) return refuse(ts, tau_via > 0.0 ? GoalRefusal::kViaOutsideSpan : GoalRefusal::kViaInPast);
   } else if (role == hal::TargetRole::kPlace) {
     tau_via = task.tau_place;
   } else if (g.pick && task.tau_pick - ctx.tau_anchor >= ctx.time_rate * kMinPickLead) {
@@ -93,7 +139,7 @@ Status plan_goal(const hal::TargetObservation& obs, const GoalContext& ctx, cons
   if (g.pick) {
     g.velocity = task.contact_velocity;
     g.goal.velocity = kmp::GoalVelocity::kGiven;
-    g.goal.ee_velocity = task.contact_velocity / ctx.time_rate;  // d p / d tau
+    g.goal.ee_velocity = task.contact_velocity / rate_at_via(ctx, g, tau_via);  // d p / d tau
   } else if (role == hal::TargetRole::kObject) {
     // A reach arrives: the EE is at rest at the via-point, not flown through at whatever speed the adapted
     // reference has there.

@@ -17,7 +17,7 @@ namespace {
 }  // namespace
 
 ClockTick ReferenceClock::update(const ReferenceSample& now, const ReferenceSample& ahead, double ahead_span,
-                                 const Vec3& ee_measured, double dt, double to_hold) noexcept {
+                                 const Vec3& ee_measured, double dt, double to_hold, double schedule_cap) noexcept {
   ClockTick t{};
   double cap = nominal_;
   cap = std::min(cap, rate_for(limits_.ee_speed_cap, now.ee_velocity.norm(), nominal_));
@@ -29,6 +29,10 @@ ClockTick ReferenceClock::update(const ReferenceSample& now, const ReferenceSamp
     cap = std::min(cap, rate_for(limits_.yaw_rate_cap, yaw_per_tau, nominal_));
   }
   t.speed_limited = cap < nominal_;
+  if (schedule_cap < cap) {
+    cap = schedule_cap;
+    t.scheduled = true;
+  }
   const double lag = (now.ee_position - ee_measured).norm();
   if (!(lag <= limits_.lag_tolerance)) {  // NaN lag: cap becomes NaN and is stopped below
     cap *= limits_.lag_tolerance / lag;

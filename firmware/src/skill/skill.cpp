@@ -181,6 +181,7 @@ Status Skill::start(const SkillInput& in) noexcept {
   ee_measured_ = ee.position;
   gripper_.reset(config_.grasp_tolerance, config_.release_tolerance);
   clock_.reset(config_.time_rate, config_.clock);
+  schedule_.reset(config_.time_rate);
   last_clock_ = ClockTick{};
   hold_tau_ = ReferenceClock::kNoHold;
   gripper_.set_object_goal(false, task_.pick_position, task_.tau_pick);
@@ -282,8 +283,10 @@ Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
     if (!(span > 0.0) || port_->sample(tau_ahead, ahead) != Status::kOk) span = 0.0;
     if (span > 0.0) overlay(tau_ahead, ahead);
     const double to_hold = hold_tau_ < ReferenceClock::kNoHold ? hold_tau_ - tau_ : ReferenceClock::kNoHold;
+    schedule_.retire(in.now, tau_);
+    const double scheduled = schedule_.empty() ? ReferenceClock::kNoHold : schedule_.rate_cap(in.now, tau_);
     if (!out.faults.reference_error) {
-      last_clock_ = clock_.update(ref_tau, ahead, span, ee_measured_, kControlPeriodS, to_hold);
+      last_clock_ = clock_.update(ref_tau, ahead, span, ee_measured_, kControlPeriodS, to_hold, scheduled);
     }
   } else {
     last_clock_ = ClockTick{};
@@ -311,7 +314,8 @@ void Skill::take_target(const SkillInput& in, SkillOutput& out) noexcept {
   apply_target(obs, in, out);
 }
 
-void Skill::apply_target(const hal::TargetObservation& obs, const SkillInput& in, SkillOutput& out) noexcept {
+void Skill::apply_target(const hal::TargetObservation& obs, const SkillInput& in, SkillOutput& out,
+                         double tau_via_given) noexcept {
   const bool place = obs.role == static_cast<std::uint8_t>(hal::TargetRole::kPlace);
   GoalEvent& ev = out.event;
   ev = GoalEvent{};
@@ -324,7 +328,9 @@ void Skill::apply_target(const hal::TargetObservation& obs, const SkillInput& in
   ctx.now = in.now;
   ctx.tau_now = tau_;
   ctx.tau_anchor = tau_ + clock_.rate() * kControlPeriodS;
-  ctx.time_rate = config_.time_rate;  // the person's schedule maps to reference time at the nominal rate
+  ctx.time_rate = config_.time_rate;
+  ctx.schedule = &schedule_;  // the person's times map to reference time through the clock's schedule
+  ctx.tau_via_given = tau_via_given;
   ctx.ee_position = ee_measured_;
   ctx.base_pose = BaseVec(in.base.x, in.base.y, in.base.yaw);
   // A new object target while holding means the person took the object (gripper_policy.hpp: the gripper opens), so
@@ -376,6 +382,15 @@ void Skill::apply_target(const hal::TargetObservation& obs, const SkillInput& in
       return;
     }
     ++counters_.updates;
+    // The goal's due point replaces the one its goal id had (a goal the person did not time has none; the skill's
+    // re-plan of the place at the same reference time keeps the person's).
+    const DuePoint& had = schedule_.due(plan.goal.id);
+    if (plan.due_given) {
+      schedule_.set(plan.goal.id, plan.due, plan.goal.t_via);
+    } else if (!(tau_via_given > 0.0 && had.set && had.tau == plan.goal.t_via)) {
+      schedule_.clear(plan.goal.id);
+    }
+    ev.due = schedule_.time_at(in.now, tau_, plan.goal.t_via);
     // The window this goal had fades out from the anchor (the T-KMP is pinned there, not the overlay).
     overlays_[place ? 1 : 0].replace(ctx.tau_anchor, plan.routed ? &plan.route : nullptr, kRouteBlend);
     // A reaching skill arrives and stays: the clock comes to rest at a reach's via time until the next goal
@@ -425,7 +440,7 @@ void Skill::update(const SkillInput& in, SkillOutput& out) noexcept {
   // 5. Algorithm 1 for a new target, anchored at the next tick's reference time.
   if (in.have_target) take_target(in, out);
   if (pending_place_tau_ >= 0.0 && !out.goal_event && port_->idle()) {  // never supersede the pick's update
-    // The moved place via-point (apply_target), as a place observation timed on the run clock.
+    // The moved place via-point (apply_target), as a place observation at its reference time.
     hal::TargetObservation moved{};
     moved.timestamp = in.now;
     moved.sequence = place_sequence_;
@@ -435,10 +450,9 @@ void Skill::update(const SkillInput& in, SkillOutput& out) noexcept {
     moved.valid = 1;
     moved.role = static_cast<std::uint8_t>(hal::TargetRole::kPlace);
     moved.intent = static_cast<std::uint8_t>(hal::TargetIntent::kDefault);
-    const double ahead_s = (pending_place_tau_ - tau_) / config_.time_rate;  // run time, the goal policy's mapping
-    moved.via_time = in.now + static_cast<hal::TimeUs>(std::llround(std::max(ahead_s, 0.0) * 1e6));
+    const double tau_via = pending_place_tau_;
     pending_place_tau_ = -1.0;
-    apply_target(moved, in, out);
+    apply_target(moved, in, out, tau_via);
   }
   out.holding = gripper_.holding();
   // 6. The next tick's reference time.

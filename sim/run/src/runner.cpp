@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace wbl::sim::run {
 namespace {
@@ -152,7 +153,9 @@ RunEvent run_event(double t, const skill::SkillOutput& out, double nominal_rate)
   RunEvent ev;
   ev.t = t;
   ev.goal = out.event;
-  ev.t_via = t + (out.event.tau_via - out.tau) / std::max(nominal_rate, 1e-9);
+  ev.t_via = out.event.due != 0
+                 ? t + static_cast<double>(static_cast<std::int64_t>(out.event.due - out.event.now)) * 1e-6
+                 : t + (out.event.tau_via - out.tau) / std::max(nominal_rate, 1e-9);
   // The object's observations: sequence 1 is the object at the start, sequence k + 2 the scenario's move k.
   if (out.event.role == hal::TargetRole::kObject) ev.move_index = static_cast<int>(out.event.sequence) - 2;
   return ev;

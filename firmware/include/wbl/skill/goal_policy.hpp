@@ -13,7 +13,10 @@
 ///    (SkillConfig::grasp), holds nothing and has not placed the object yet (after the place the task is done: a
 ///    moved object is reached, not carried off again); otherwise it is reached. A pick asked of a reaching skill is
 ///    refused;
-///  - via time: the time the observation asks for (on the observation's clock), else the learned phase: the
+///  - via time: the time the observation asks for (on the observation's clock), mapped to reference time by the
+///    clock's schedule (clock_schedule.hpp: a timed pick or place keeps its learned phase, due at the person's time;
+///    a timed reach past the span end comes to kReachSpanEndMargin before it, due at the person's time; a time
+///    that would slow the clock below kMinScheduleRate is refused), else the learned phase: the
 ///    demonstrated pick time for a pick (when it is at least kMinPickLead ahead; a pick moved later is timed like
 ///    a reach, and refused when the demonstrated pick-to-place interval after it would pass the span end), the
 ///    demonstrated place time for the place point, and for a reach the
@@ -23,7 +26,8 @@
 ///    the faster approach within the speed caps); a via time in the past or outside the T-KMP span is refused
 ///    (never clamped silently);
 ///  - pick velocity: the demonstrated contact velocity [m/s] in run time, given to the T-KMP as d p / d tau =
-///    v / time_rate (the reference plays at time_rate, so the robot passes at v in run time); a reach arrives at
+///    v / r, r the schedule's rate at the via time (the reference plays at r there, so the robot passes at v in run
+///    time); a reach arrives at
 ///    rest (velocity 0 at its via-point), a place point leaves the velocity free;
 ///  - base pose: the M-KMP pose for the target (Algorithm 1 step 2) is the preference; the base goes to the nearest
 ///    pose whose footprint clears every obstacle by SkillConfig::base_clearance and from which the target lies in
@@ -50,6 +54,7 @@
 #include "wbl/hal/messages.hpp"
 #include "wbl/kmp/kmp.hpp"
 #include "wbl/kmp/reactive_reference.hpp"
+#include "wbl/skill/clock_schedule.hpp"
 #include "wbl/skill/route_overlay.hpp"
 #include "wbl/skill/skill_config.hpp"
 #include "wbl/status.hpp"
@@ -160,6 +165,11 @@ struct GoalContext {
   bool route_from_given = false;
   BaseVec route_from_base = BaseVec::Zero();  ///< [m, m, rad] W
   double route_from_tau = 0.0;                ///< [s] reference time
+  /// The clock's schedule (due points of the goals the person timed); nullptr: the clock plays at time_rate.
+  const ClockSchedule* schedule = nullptr;
+  /// [s] > 0: the via time is already in reference time (the skill's own re-plan of the place point); the
+  /// observation's via_time is not used.
+  double tau_via_given = -1.0;
 };
 
 /// A planned goal.
@@ -177,6 +187,9 @@ struct PlannedGoal {
   RouteWindow route{};
   int route_corners = 0;      ///< of the route planned from the route's origin
   double route_length = 0.0;  ///< [m] of that route
+  /// The goal's due point for the clock's schedule (clock_schedule.hpp): (due, goal.t_via); false: none.
+  bool due_given = false;
+  hal::TimeUs due = 0;  ///< [us] run time
 };
 
 /// Plans the goal for `obs` (see the file comment); `routes` (configured) plans base routes, nullptr: none;

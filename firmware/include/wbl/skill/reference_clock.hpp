@@ -14,7 +14,7 @@
 /// perturbation does, Ijspeert et al., Neural Computation 2013). Then r moves toward r_cap by at most
 /// rate_accel x period. A hold point (a reaching skill's reached target, Skill) caps it further by the braking
 /// curve toward it (control::brake_speed, about sqrt(2 rate_accel (tau_hold - tau))), so the clock comes to rest
-/// there without a step.
+/// there without a step. The person's schedule (clock_schedule.hpp) caps it at the slope to the next due point.
 ///
 /// While r stays at r_nominal the reference plays exactly as with a fixed time_rate (same arithmetic).
 #include "wbl/reference_sample.hpp"
@@ -37,6 +37,7 @@ struct ClockTick {
   bool speed_limited = false;  ///< a speed cap is below r_nominal
   bool lag_limited = false;    ///< the robot lags the reference by more than lag_tolerance
   bool holding = false;        ///< braking for (or resting at) a hold point
+  bool scheduled = false;      ///< the person's schedule (clock_schedule.hpp) is below r_nominal
 };
 
 class ReferenceClock {
@@ -53,9 +54,10 @@ class ReferenceClock {
   /// One update from the reference sample at tau (`now`, velocity still d p / d tau), the sample at tau +
   /// look_ahead (`ahead`), the look-ahead actually used [s] (shorter at the span end; 0 = no ahead sample) and
   /// the measured EE [m, W]. The new rate applies from the next advance of tau.
-  /// `to_hold` [s of tau]: the reference time left to a hold point (infinity: none).
+  /// `to_hold` [s of tau]: the reference time left to a hold point (infinity: none). `schedule_cap` [-]: the rate
+  /// the person's schedule asks for this tick (ClockSchedule::rate_cap; r_nominal or more: no schedule).
   ClockTick update(const ReferenceSample& now, const ReferenceSample& ahead, double ahead_span, const Vec3& ee_measured,
-                   double dt, double to_hold = kNoHold) noexcept;
+                   double dt, double to_hold = kNoHold, double schedule_cap = kNoHold) noexcept;
   static constexpr double kNoHold = 1e300;
 
  private:

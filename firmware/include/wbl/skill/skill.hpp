@@ -33,6 +33,7 @@
 #include "wbl/kmp/reactive_reference.hpp"
 #include "wbl/model/model.hpp"
 #include "wbl/reference_sample.hpp"
+#include "wbl/skill/clock_schedule.hpp"
 #include "wbl/skill/goal_policy.hpp"
 #include "wbl/skill/gripper_policy.hpp"
 #include "wbl/skill/reference_clock.hpp"
@@ -62,9 +63,10 @@ struct GoalEvent {
   int goal_id = 0;
   Vec3 target = Vec3::Zero();  ///< [m] W
   bool pick = false;
-  bool changed = true;                        ///< false: the reference already encodes the target, no update was made
-  double tau_via = 0.0;                       ///< [s] reference time of the via-point
-  Vec3 velocity = Vec3::Zero();               ///< [m/s] W run-time EE velocity asked at the via-point (pick)
+  bool changed = true;           ///< false: the reference already encodes the target, no update was made
+  double tau_via = 0.0;          ///< [s] reference time of the via-point
+  hal::TimeUs due = 0;           ///< [us] run time at which the clock's schedule reaches tau_via (clock_schedule.hpp)
+  Vec3 velocity = Vec3::Zero();  ///< [m/s] W run-time EE velocity asked at the via-point (pick)
   BaseVec base_pose = BaseVec::Zero();        ///< the via-point's base pose [m, m, rad] W (placed)
   BaseVec base_preference = BaseVec::Zero();  ///< the M-KMP pose before placement [m, m, rad] W
   double base_moved = 0.0;    ///< [m] placement's distance from the M-KMP pose (metric of base_placement.hpp)
@@ -200,7 +202,9 @@ class Skill {
   void count(const SkillOutput& out) noexcept;
   void take_target(const SkillInput& in, SkillOutput& out) noexcept;
   /// Algorithm 1 for one observation (already known to be new): plan, update the reference, tell the gripper.
-  void apply_target(const hal::TargetObservation& obs, const SkillInput& in, SkillOutput& out) noexcept;
+  /// tau_via_given > 0: the via time in reference time (the skill's re-plan of the place point).
+  void apply_target(const hal::TargetObservation& obs, const SkillInput& in, SkillOutput& out,
+                    double tau_via_given = -1.0) noexcept;
 
   SkillConfig config_{};
   TaskKnowledge task_{};
@@ -220,6 +224,7 @@ class Skill {
   control::ControllerInput control_in_{};
   GripperPolicy gripper_{};
   ReferenceClock clock_{};
+  ClockSchedule schedule_{};  ///< due points of the goals the person timed
   ClockTick last_clock_{};
   double hold_tau_ = ReferenceClock::kNoHold;  ///< [s] tau at which the clock rests (a reaching skill's reach)
   double tau_ = 0.0;

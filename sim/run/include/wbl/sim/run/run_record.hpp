@@ -48,8 +48,10 @@ struct RunRecord {
 };
 
 /// Turns a skill output's goal event into a RunEvent at run time t [s]. The via time in run time is the person's
-/// schedule: the reference time ahead at the skill's nominal rate (SkillConfig::time_rate), not at this tick's
-/// governed rate (which is 0 while a reaching skill rests at a target).
+/// schedule: when the clock's schedule reaches the via-point (GoalEvent::due: the person's time for a goal the
+/// person timed, else the reference time ahead at the nominal rate and the due points before it), not this tick's
+/// governed rate (which is 0 while a reaching skill rests at a target). Without a due time (a goal not applied):
+/// the reference time ahead at nominal_rate.
 [[nodiscard]] RunEvent run_event(double t, const skill::SkillOutput& out, double nominal_rate) noexcept;
 
 }  // namespace wbl::sim::run
