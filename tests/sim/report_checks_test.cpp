@@ -165,6 +165,12 @@ TEST(ReportChecks, ARefusedPlacePointFailsTheRunAsARefusedTargetNamingWhy) {
   }
 }
 
+TEST(ReportChecks, ARouteWindowDroppedWhileStillFadingFailsTheRun) {
+  Fake f;
+  f.rec.counters.route_windows_dropped = 1;  // RouteOverlaySlot: a fourth window replaced while three still fade
+  EXPECT_EQ(f.failed(), Names{"route windows dropped while fading"});
+}
+
 TEST(ReportChecks, AReferenceOutsideTheRoomFails) {
   Fake f;  // the paper's lab: walls around x in [-1.5, 5.5], y in [-2.5, 3.5]
   f.row(10)[k_ref_px] = 6.0;

@@ -229,6 +229,9 @@ void Skill::count(const SkillOutput& out) noexcept {
   c.max_hqp_iterations = std::max(c.max_hqp_iterations, out.control.hqp_iterations);
   c.clock_speed_limited_ticks += last_clock_.speed_limited ? 1 : 0;
   c.clock_lag_limited_ticks += last_clock_.lag_limited ? 1 : 0;
+  c.clock_scheduled_ticks += last_clock_.scheduled ? 1 : 0;
+  c.route_windows_dropped = 0;
+  for (const RouteOverlaySlot& o : overlays_) c.route_windows_dropped += o.dropped();
 }
 
 Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {

@@ -373,6 +373,8 @@ Summary summarize(const RunRecord& run, const Tolerances& tol) {
             "max use " + fmt("%.3f", al.max_velocity_ratio));
   add_check(s, "controller safe-stop ticks", double(s.counters.safe_stop_ticks), 0.0, "ticks", false);
   add_check(s, "reference sample errors", double(s.counters.reference_errors), 0.0, "ticks", false);
+  add_check(s, "route windows dropped while fading", double(s.counters.route_windows_dropped), 0.0, "windows", false,
+            "each steps the reference");
   if (!cfg.base_tracking) {
     add_check(s, "without base tracking: base yaw range", s.base_yaw_range, tol.yaw_without, "rad", false,
               "learned turn " + fmt("%.3f", s.learned_yaw_range) + " rad");
@@ -442,8 +444,9 @@ std::string summary_markdown(const Summary& s) {
     << "| reference velocity jump at an update | " << fmt("%.2e", s.max_update_jump_velocity) << " m/s |\n"
     << "| max reference step per tick | " << fmt("%.2e", s.max_reference_step) << " m |\n"
     << "| reference past the learned span | " << s.counters.past_span_ticks << " ticks |\n"
-    << "| reference clock slowed by a speed cap / by the robot's lag | " << s.counters.clock_speed_limited_ticks
-    << " / " << s.counters.clock_lag_limited_ticks << " ticks |\n"
+    << "| reference clock slowed by a speed cap / by the robot's lag / for the person's schedule | "
+    << s.counters.clock_speed_limited_ticks << " / " << s.counters.clock_lag_limited_ticks << " / "
+    << s.counters.clock_scheduled_ticks << " ticks |\n"
     << "| base yaw range actual / learned | " << fmt("%.3f", s.base_yaw_range) << " / " << fmt("%.3f", s.learned_yaw_range)
     << " rad |\n\n";
   o << "Velocities are in run time (the reference's d p / d tau times time_rate). Plots: `overview.svg` (like the "
@@ -523,6 +526,8 @@ std::string summary_json(const Summary& s) {
     << ", \"max_joint_velocity_ratio\": " << num(s.max_joint_velocity_ratio) << ", \"hqp_iterations_mean\": "
     << num(s.mean_hqp_iterations) << ", \"hqp_iterations_max\": " << s.counters.max_hqp_iterations
     << ", \"safe_stop_ticks\": " << s.counters.safe_stop_ticks << ", \"past_span_ticks\": " << s.counters.past_span_ticks
+    << ", \"clock_scheduled_ticks\": " << s.counters.clock_scheduled_ticks
+    << ", \"route_windows_dropped\": " << s.counters.route_windows_dropped
     << ", \"base_yaw_range_rad\": " << num(s.base_yaw_range) << ", \"learned_yaw_range_rad\": "
     << num(s.learned_yaw_range) << "}\n}\n";
   return o.str();

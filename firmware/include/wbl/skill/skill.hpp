@@ -129,6 +129,10 @@ struct SkillCounters {
   int max_hqp_iterations = 0;
   std::uint64_t clock_speed_limited_ticks = 0;  ///< the reference clock ran below time_rate for a speed cap
   std::uint64_t clock_lag_limited_ticks = 0;    ///< ... because the robot lagged the reference
+  std::uint64_t clock_scheduled_ticks = 0;      ///< ... to keep the person's schedule (clock_schedule.hpp)
+  /// Route windows dropped while still fading out (RouteOverlaySlot::dropped: more than kRouteRetiringCapacity
+  /// replaced at once): each is a reference step.
+  std::uint32_t route_windows_dropped = 0;
 };
 
 /// Which part of Skill::init failed.
