@@ -3,15 +3,16 @@
 # hqp_alglib_test: >= 100k seeded problems against ALGLIB QP-BLEIC, the paper's solver (slow; GPL ALGLIB, test only).
 # The problem generator and the ALGLIB wrapper are shared with the benchmark (wbl::hqp_problems, wbl::alglib in
 # host/bench); the KKT certificate (hqp_kkt.hpp) is test-only.
-wbl_add_gtest(hqp_solver_test SOURCES hqp_solver_test.cpp LIBS wbl::fw_hqp wbl::hqp_problems)
-target_include_directories(hqp_solver_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-wbl_add_gtest(hqp_rows_test SOURCES hqp_rows_test.cpp LIBS wbl::fw_hqp wbl::hqp_problems)
-target_include_directories(hqp_rows_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The KKT oracle is compiled once for the three units that grade with it (its dynamic-size decompositions cost
+# about 15 s of compile per unit).
+add_library(wbl_hqp_kkt STATIC hqp_kkt.cpp)
+target_include_directories(wbl_hqp_kkt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(wbl_hqp_kkt PUBLIC wbl::eigen PRIVATE wbl::build_options)
+wbl_test_sources_flags(wbl_hqp_kkt)
+wbl_add_gtest(hqp_solver_test SOURCES hqp_solver_test.cpp LIBS wbl::fw_hqp wbl::hqp_problems wbl_hqp_kkt)
+wbl_add_gtest(hqp_rows_test SOURCES hqp_rows_test.cpp LIBS wbl::fw_hqp wbl::hqp_problems wbl_hqp_kkt)
 
 if(TARGET wbl_alglib)  # WBL_TEST_ORACLES=OFF (cross builds) or no libalglib-dev: host/bench says which
-  wbl_add_gtest(hqp_alglib_test SOURCES hqp_alglib_test.cpp LIBS wbl::fw_hqp wbl::hqp_problems wbl::alglib LABELS slow
-                TIMEOUT 400)
-  if(TARGET hqp_alglib_test)  # not built with WBL_SLOW_TESTS=OFF
-    target_include_directories(hqp_alglib_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  endif()
+  wbl_add_gtest(hqp_alglib_test SOURCES hqp_alglib_test.cpp LIBS wbl::fw_hqp wbl::hqp_problems wbl::alglib wbl_hqp_kkt
+                LABELS slow TIMEOUT 400)
 endif()
