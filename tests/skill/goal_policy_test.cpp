@@ -299,6 +299,12 @@ TEST_F(Policy, ATimedReachPastTheSpanEndComesToItsMarginDueAtThePersonsTimeOrIsR
             Status::kOutOfDomain);
   EXPECT_EQ(r, GoalRefusal::kViaOutsideSpan);
   EXPECT_EQ(g.goal.t_via, -42.0) << "the output is untouched";
+  // The last time the clock can name (a corrupt or wrapped observation): refused as past the span, not wrapped.
+  hal::TargetObservation at_the_end = obs(p, hal::TargetIntent::kReach);
+  at_the_end.via_time = ~hal::TimeUs{0};
+  EXPECT_EQ(plan_goal(at_the_end, c, reaching, task(), task().pick_position, mkmp(), placement(), g, &r),
+            Status::kOutOfDomain);
+  EXPECT_EQ(r, GoalRefusal::kViaOutsideSpan);
   // Past the margin already: nothing left to slow down to.
   c = ctx(25.5, 1.0);
   c.schedule = &schedule;

@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 
 namespace wbl::skill {
 namespace {
 
+/// [s] later - earlier, in doubles: exact below 2^53 us (285 years), and no wrap-around for a time before `earlier`
+/// or far beyond it.
 [[nodiscard]] double seconds(hal::TimeUs later, hal::TimeUs earlier) noexcept {
-  return static_cast<double>(static_cast<std::int64_t>(later - earlier)) * 1e-6;
+  return (static_cast<double>(later) - static_cast<double>(earlier)) * 1e-6;
 }
 
 }  // namespace
