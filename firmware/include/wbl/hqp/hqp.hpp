@@ -173,6 +173,9 @@ class Solver {
   void reset_warm_start() noexcept { state_.warm_valid = false; }
 
  private:
+  /// One pass of the hierarchy over the first row_count rows (solver_impl.hpp).
+  [[nodiscard]] int solve_pass(const ProblemType& p, bool warm, int row_count, bool& box_repaired) noexcept;
+
   Settings settings_{};
   detail::SolverState<N, Rows...> state_{};
 };

@@ -25,19 +25,22 @@
 
 namespace wbl::hqp::detail {
 
-/// The level's task: rows of C in the violated set, zero rows elsewhere (a zero row adds nothing to A Z or the
-/// residual), targets d.
+/// The level's task: the rows of C in the violated set packed into the first rows (s.row_task_rows of them, in row
+/// order), zero rows after them (a zero row adds nothing to A Z or the residual), targets d. The packing lets the
+/// least-squares step work on the k x k normal matrix of the violated rows (compute_step) instead of the padded one.
 template <typename State>
 inline void build_violated_task(State& s) noexcept {
-  for (int i = 0; i < State::kIneq; ++i) {
-    const bool v = i < s.row_count && s.row_violated[to_index(i)];
-    if (v) {
-      s.violated_a.row(i) = s.row_c->row(i);
-      s.violated_b.coeffRef(i) = s.row_bound.coeff(i);
-    } else {
-      s.violated_a.row(i).setZero();
-      s.violated_b.coeffRef(i) = 0.0;
-    }
+  int k = 0;
+  for (int i = 0; i < s.row_count; ++i) {
+    if (!s.row_violated[to_index(i)]) continue;
+    s.violated_a.row(k) = s.row_c->row(i);
+    s.violated_b.coeffRef(k) = s.row_bound.coeff(i);
+    ++k;
+  }
+  s.row_task_rows = k;
+  for (int i = k; i < State::kIneq; ++i) {
+    s.violated_a.row(i).setZero();
+    s.violated_b.coeffRef(i) = 0.0;
   }
 }
 
@@ -142,6 +145,7 @@ inline void run_row_level(State& s, const Settings& cfg) noexcept {
   if (!any) return;
   s.clean_task_rows = true;  // see zero_negligible_task_rows
   run_row_level_iterations(s, cfg);
+  s.row_task_rows = -1;  // the task levels use all their rows
   // a relaxed row is locked: from then on the task levels clean their rows too
   bool relaxed = false;
   for (int i = 0; i < s.row_count; ++i) relaxed = relaxed || s.locked[to_index(State::kN + i)];

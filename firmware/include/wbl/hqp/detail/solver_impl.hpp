@@ -266,6 +266,35 @@ template <int M, typename State>
   }
 }
 
+/// The inequality-row level's step when its k packed task rows (s.row_task_rows, the violated rows) are fewer than
+/// the face's p directions: the minimum-norm solution s = -B' (B B')^-1 resid from the k x k normal matrix of those
+/// rows (the padded M x M one is singular, and p x p B'B has rank <= k). False if B B' fails its pivot floor
+/// (dependent violated rows): the caller then takes the pivoted QR path.
+template <int M, typename State>
+[[nodiscard]] inline bool packed_rows_wide_step(State& s, int p, double chol_rel, double gram_floor) noexcept {
+  auto& scratch = ls_stage_scratch<M>(s);
+  const int k = s.row_task_rows;
+  if (k == 0) {  // no violated row: the level's objective is zero on the face
+    for (int j = 0; j < p; ++j) s.face_step.coeffRef(j) = 0.0;
+    return true;
+  }
+  for (int j = 0; j < k; ++j)
+    for (int i = j; i < k; ++i) {
+      double v = 0.0;
+      for (int l = 0; l < p; ++l) v += s.task_in_face.coeff(i, l) * s.task_in_face.coeff(j, l);
+      s.gram.coeffRef(i, j) = v;
+    }
+  if (!cholesky(s.gram, k, chol_rel, gram_floor)) return false;
+  for (int i = 0; i < k; ++i) scratch.coeffRef(i) = -s.residual.coeff(i);
+  cholesky_solve(s.gram, k, scratch);
+  for (int j = 0; j < p; ++j) {
+    double v = 0.0;
+    for (int i = 0; i < k; ++i) v += s.task_in_face.coeff(i, j) * scratch.coeff(i);
+    s.face_step.coeffRef(j) = v;
+  }
+  return true;
+}
+
 /// Minimum-norm least-squares step: s = argmin ||B s + resid||, B = At P; then du = P s, step = Z du.
 template <int M, typename State>
 inline void compute_step(State& s, double rank_tol) noexcept {
@@ -299,7 +328,9 @@ inline void compute_step(State& s, double rank_tol) noexcept {
   // Normal equations with Cholesky (fast path); rank-deficient or badly conditioned -> pivoted QR (exact path).
   constexpr double kCholRel = 1e-10;  // pivot floor relative to the largest diagonal, i.e. cond(B) <~ 1e5
   bool done = false;
-  if (p <= M) {
+  if (s.row_task_rows >= 0 && p > s.row_task_rows) {
+    done = packed_rows_wide_step<M>(s, p, kCholRel, gram_floor);
+  } else if (p <= M) {
     for (int j = 0; j < p; ++j)
       for (int i = j; i < p; ++i)
         s.gram.coeffRef(i, j) = s.task_in_face.col(i).template head<M>().dot(s.task_in_face.col(j).template head<M>());
@@ -801,10 +832,10 @@ template <int M, int N>
   return acc.squaredNorm();
 }
 
-/// Solve start for the inequality rows: bounds d, nothing held, locked or violated.
+/// Pass start for the first `row_count` inequality rows: bounds d, nothing held, locked or violated.
 template <typename State, typename P>
-inline void reset_rows(State& s, const P& p) noexcept {
-  s.row_count = p.row_count;
+inline void reset_rows(State& s, const P& p, int row_count) noexcept {
+  s.row_count = row_count;
   s.row_c = &p.c;
   s.clean_task_rows = false;
   for (int i = 0; i < s.row_count; ++i) {
@@ -815,6 +846,43 @@ inline void reset_rows(State& s, const P& p) noexcept {
     s.in_working_set[id] = false;
     s.bound_side[id] = 0;
     s.multiplier[id] = 0.0;
+  }
+}
+
+/// The next solve's warm start (and the row-aware pass's start): the side of every bound held or locked at x.
+template <typename State>
+inline void remember_working_set(State& s) noexcept {
+  for (int i = 0; i < State::kN; ++i) {
+    const auto ui = to_index(i);
+    const bool held = !s.fixed[ui] && (s.in_working_set[ui] || s.locked[ui]);
+    s.prev_side[ui] = held ? s.bound_side[ui] : static_cast<std::int8_t>(0);
+  }
+}
+
+/// Rounding floor of c_i x - d_i at x for the box-only answer's row check (relative to the terms of c_i x - d_i;
+/// a hundredth of the row level's violation_floor, well inside the callers' 1e-9 row tolerance).
+template <typename State, typename P>
+[[nodiscard]] inline double row_met_floor(const State& s, const P& p, int row) noexcept {
+  return 1e-12 * (p.c.row(row).cwiseAbs().dot(s.x.cwiseAbs().transpose()) + std::fabs(p.d.coeff(row)));
+}
+
+/// True iff x meets every row c_i x <= d_i (within row_met_floor).
+template <typename State, typename P>
+[[nodiscard]] inline bool box_answer_meets_rows(const State& s, const P& p) noexcept {
+  for (int i = 0; i < p.row_count; ++i)
+    if (p.c.row(i).dot(s.x.transpose()) - p.d.coeff(i) > row_met_floor(s, p, i)) return false;
+  return true;
+}
+
+/// At the box-only answer (every row met): the rows met with equality count as held (RowState::kActive), as a
+/// row held at that point by the row-aware pass would (its multiplier is zero there).
+template <typename State, typename P>
+inline void hold_rows_met_with_equality(State& s, const P& p) noexcept {
+  for (int i = 0; i < s.row_count; ++i) {
+    if (p.d.coeff(i) - p.c.row(i).dot(s.x.transpose()) > row_met_floor(s, p, i)) continue;
+    const auto id = to_index(State::kN + i);
+    s.in_working_set[id] = true;
+    s.bound_side[id] = 1;
   }
 }
 
@@ -858,6 +926,74 @@ Status Solver<N, Rows...>::configure(const Settings& cfg) noexcept {
   return Status::kOk;
 }
 
+/// One pass of the hierarchy over the first `row_count` of the problem's rows (0: the box-only solver): the box
+/// (repaired), the start (warm: s.prev_x and s.prev_side; cold: the box midpoint), the inequality-row level, the task
+/// levels and the tie-break. Its iterations add to s.iterations. Returns the freedom left after the task levels.
+template <int N, int... Rows>
+int Solver<N, Rows...>::solve_pass(const ProblemType& p, bool warm, int row_count, bool& box_repaired) noexcept {
+  auto& s = state_;
+  constexpr auto kIdx = std::make_index_sequence<sizeof...(Rows)>{};
+  s.limit_hit = false;
+  s.working_size = 0;
+  s.basis_is_selection = true;
+  s.basis_dim = 0;
+  for (int i = 0; i < N; ++i) {
+    const auto ui = to_index(i);
+    double lo = p.lo.coeff(i);
+    double hi = p.hi.coeff(i);
+    if (lo > hi) {  // inconsistent box: the midpoint violates both bounds least (minimax), flagged
+      const double mid = 0.5 * (lo + hi);
+      lo = mid;
+      hi = mid;
+      box_repaired = true;
+    }
+    s.lo.coeffRef(i) = lo;
+    s.hi.coeffRef(i) = hi;
+    s.fixed[ui] = lo == hi;
+    s.locked[ui] = s.fixed[ui];
+    s.locked_at[ui] = -1;
+    s.in_working_set[ui] = false;
+    s.bound_side[ui] = 0;
+    s.multiplier[ui] = 0.0;
+    if (s.fixed[ui]) {
+      s.x.coeffRef(i) = lo;
+      continue;
+    }
+    s.selected_var[to_index(s.basis_dim++)] = i;
+    if (warm) {
+      const std::int8_t ps = s.prev_side[ui];
+      if (ps != 0) {
+        detail::add_to_w(s, i, ps);
+      } else {
+        s.x.coeffRef(i) = detail::dmin(detail::dmax(s.prev_x.coeff(i), lo), hi);
+      }
+    } else {
+      s.x.coeffRef(i) = 0.5 * (lo + hi);
+    }
+  }
+  detail::reset_rows(s, p, row_count);
+  if (s.row_count > 0 && s.basis_dim > 0) detail::run_row_level(s, settings_);
+
+  // clang-format 14 splits an immediately invoked template lambda (llvm-project#68913)
+  // clang-format off
+  [&]<std::size_t... K>(std::index_sequence<K...>) {
+    ((s.limit_hit || s.basis_dim == 0
+          ? void()
+          : detail::run_level<ProblemType::kRows[K]>(
+                s, settings_, &std::get<K>(p.levels).a, std::get<K>(p.levels).b, static_cast<int>(K),
+                static_cast<int>(K) + 1 < kLevels || settings_.tie_break, K == 0 && !warm)),
+     ...);
+  }(kIdx);
+  // clang-format on
+  const int free_dim = s.basis_dim;
+  if (settings_.tie_break && !s.limit_hit && s.basis_dim > 0) {
+    detail::run_level<N>(s, settings_, static_cast<const Eigen::Matrix<double, N, N>*>(nullptr), p.x_tie, kLevels,
+                         false, false);
+  }
+
+  return free_dim;
+}
+
 template <int N, int... Rows>
 Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept {
   auto& s = state_;
@@ -896,65 +1032,22 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
   }
 
   s.iterations = 0;
-  s.limit_hit = false;
-  s.working_size = 0;
-  s.basis_is_selection = true;
-  s.basis_dim = 0;
   const bool warm = settings_.warm_start && s.warm_valid;
-  for (int i = 0; i < N; ++i) {
-    const auto ui = to_index(i);
-    double lo = p.lo.coeff(i);
-    double hi = p.hi.coeff(i);
-    if (lo > hi) {  // inconsistent box: the midpoint violates both bounds least (minimax), flagged
-      const double mid = 0.5 * (lo + hi);
-      lo = mid;
-      hi = mid;
-      out.flags.box_repaired = true;
-    }
-    s.lo.coeffRef(i) = lo;
-    s.hi.coeffRef(i) = hi;
-    s.fixed[ui] = lo == hi;
-    s.locked[ui] = s.fixed[ui];
-    s.locked_at[ui] = -1;
-    s.in_working_set[ui] = false;
-    s.bound_side[ui] = 0;
-    s.multiplier[ui] = 0.0;
-    if (s.fixed[ui]) {
-      s.x.coeffRef(i) = lo;
-      continue;
-    }
-    s.selected_var[to_index(s.basis_dim++)] = i;
-    if (warm) {
-      const std::int8_t ps = s.prev_side[ui];
-      if (ps != 0) {
-        detail::add_to_w(s, i, ps);
-      } else {
-        s.x.coeffRef(i) = detail::dmin(detail::dmax(s.prev_x.coeff(i), lo), hi);
-      }
-    } else {
-      s.x.coeffRef(i) = 0.5 * (lo + hi);
-    }
-  }
   out.flags.warm_started = warm;
-  detail::reset_rows(s, p);
-  if (s.row_count > 0 && s.basis_dim > 0) detail::run_row_level(s, settings_);
-
-  int free_dim = s.basis_dim;
-  // clang-format 14 splits an immediately invoked template lambda (llvm-project#68913)
-  // clang-format off
-  [&]<std::size_t... K>(std::index_sequence<K...>) {
-    ((s.limit_hit || s.basis_dim == 0
-          ? void()
-          : detail::run_level<ProblemType::kRows[K]>(
-                s, settings_, &std::get<K>(p.levels).a, std::get<K>(p.levels).b, static_cast<int>(K),
-                static_cast<int>(K) + 1 < kLevels || settings_.tie_break, K == 0 && !warm)),
-     ...);
-  }(kIdx);
-  // clang-format on
-  free_dim = s.basis_dim;
-  if (settings_.tie_break && !s.limit_hit && s.basis_dim > 0) {
-    detail::run_level<N>(s, settings_, static_cast<const Eigen::Matrix<double, N, N>*>(nullptr), p.x_tie, kLevels,
-                         false, false);
+  int free_dim = solve_pass(p, warm, 0, out.flags.box_repaired);
+  if (p.row_count > 0) {
+    // The rows are the top priority: if the box-only hierarchy's answer meets every row, it lies in the rows'
+    // optimal set (zero violation) and is optimal for every level over that smaller feasible set, so it is the
+    // answer with the rows too. Only a violated row pays for the row-aware pass, from the same start as the
+    // box-only pass (Settings::max_iterations bounds both passes together; a box-only pass that ran out of
+    // iterations leaves none to the row-aware pass, whose answer is then its start, flagged).
+    if (s.limit_hit || !detail::box_answer_meets_rows(s, p)) {
+      out.flags.box_repaired = false;
+      free_dim = solve_pass(p, warm, p.row_count, out.flags.box_repaired);
+    } else {
+      detail::reset_rows(s, p, p.row_count);
+      detail::hold_rows_met_with_equality(s, p);
+    }
   }
 
   out.x = s.x;
@@ -974,9 +1067,8 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
     out.bound[ui] = b;
     out.locked_at[ui] = s.fixed[ui] ? static_cast<std::int8_t>(-1) : s.locked_at[ui];
     out.active_bounds += b != BoundState::kFree ? 1 : 0;
-    s.prev_side[ui] =
-        (b == BoundState::kLower || b == BoundState::kUpper) ? s.bound_side[ui] : static_cast<std::int8_t>(0);
   }
+  detail::remember_working_set(s);
   // clang-format 14 splits an immediately invoked template lambda (llvm-project#68913)
   // clang-format off
   [&]<std::size_t... K>(std::index_sequence<K...>) {

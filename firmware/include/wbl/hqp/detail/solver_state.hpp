@@ -62,6 +62,9 @@ struct SolverState {
   /// The row level's task: the violated rows of C (others zero) and their d, as an ordinary kIneq-row level.
   Eigen::Matrix<double, kIneq, N> violated_a = Eigen::Matrix<double, kIneq, N>::Zero();
   Eigen::Matrix<double, kIneq, 1> violated_b = Eigen::Matrix<double, kIneq, 1>::Zero();
+  /// In the inequality-row level: the number of its task rows in use (the violated rows, packed first); -1 in every
+  /// other level (all M rows in use).
+  int row_task_rows = -1;
   /// Zero the rows of A Z that are constant on Z up to rounding (zero_negligible_task_rows): in the inequality-row
   /// level and once a row is locked; never without rows.
   bool clean_task_rows = false;
