@@ -77,7 +77,9 @@ struct Flags {
 
 /// Solver settings (validated by Solver::configure; the defaults are valid and are what the project uses).
 struct Settings {
-  int max_iterations = 60;        ///< total active-set iterations over all levels, [1, 1000]
+  /// total active-set iterations over all levels of one pass, [1, 1000] (with rows: the box-only screening pass
+  /// and, when a row is violated, the row-aware pass have this budget each; see Solver::solve)
+  int max_iterations = 60;
   bool tie_break = true;          ///< add the final min ||x - x_tie||^2 level
   bool warm_start = true;         ///< start from the previous solve's working set and iterate
   double rank_tolerance = 1e-10;  ///< relative pivot threshold of the rank-revealing QR, (0, 1e-3]
@@ -132,7 +134,10 @@ struct Result {
   Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();  ///< the solution (always inside the box)
   Outcome outcome = Outcome::kInvalidInput;
   Flags flags{};
-  int iterations = 0;                      ///< active-set iterations, all levels + tie-break
+  int iterations = 0;                      ///< active-set iterations of the answer's pass, all levels + tie-break
+  /// With rows that the box-only answer violates: the iterations of the discarded box-only screening pass (each
+  /// pass has Settings::max_iterations of its own); 0 otherwise.
+  int screening_iterations = 0;
   std::array<double, Levels> objective{};  ///< ||A_k x - b_k||^2 per level at x
   std::array<BoundState, N> bound{};       ///< bound state per variable at x
   /// level at which the bound was fixed for lower levels, -1 if never, kLockedByRows by the inequality-row level
@@ -165,7 +170,9 @@ class Solver {
   [[nodiscard]] Status configure(const Settings& settings) noexcept;
   [[nodiscard]] const Settings& settings() const noexcept { return settings_; }
 
-  /// Solves `p` into `out`. Returns kOk when out.x is a valid command (outcome kOptimal or kIterationLimit),
+  /// Solves `p` into `out`. With rows (row_count > 0) the box-only hierarchy is solved first; its answer is returned
+  /// when it meets every row (it is then the lexicographic optimum with the rows), else the row-aware solve runs from
+  /// the same start. Returns kOk when out.x is a valid command (outcome kOptimal or kIterationLimit),
   /// kInvalidArgument for NaN/Inf input (out.x = 0, outcome kInvalidInput, the warm start is dropped).
   [[nodiscard]] Status solve(const ProblemType& p, ResultType& out) noexcept;
 

@@ -1018,6 +1018,7 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
     out.outcome = Outcome::kInvalidInput;
     out.flags.invalid_input = true;
     out.iterations = 0;
+    out.screening_iterations = 0;
     out.objective.fill(0.0);
     out.bound.fill(BoundState::kFree);
     out.locked_at.fill(-1);
@@ -1032,16 +1033,19 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
   }
 
   s.iterations = 0;
+  out.screening_iterations = 0;
   const bool warm = settings_.warm_start && s.warm_valid;
   out.flags.warm_started = warm;
   int free_dim = solve_pass(p, warm, 0, out.flags.box_repaired);
   if (p.row_count > 0) {
     // The rows are the top priority: if the box-only hierarchy's answer meets every row, it lies in the rows'
     // optimal set (zero violation) and is optimal for every level over that smaller feasible set, so it is the
-    // answer with the rows too. Only a violated row pays for the row-aware pass, from the same start as the
-    // box-only pass (Settings::max_iterations bounds both passes together; a box-only pass that ran out of
-    // iterations leaves none to the row-aware pass, whose answer is then its start, flagged).
+    // answer with the rows too. Only a violated row (or a box-only pass that ran out of iterations) pays for the
+    // row-aware pass, which starts again from the same start with its own Settings::max_iterations: the box-only
+    // pass was a screening whose iterate it discards (Result::screening_iterations).
     if (s.limit_hit || !detail::box_answer_meets_rows(s, p)) {
+      out.screening_iterations = s.iterations;
+      s.iterations = 0;
       out.flags.box_repaired = false;
       free_dim = solve_pass(p, warm, p.row_count, out.flags.box_repaired);
     } else {
