@@ -104,12 +104,14 @@ struct HouseholderQr {
 
   /// Left-looking QR that keeps input columns in order and skips every column whose component orthogonal to the
   /// accepted ones is <= rel_tol * its own norm (linearly dependent). Accepted columns are compacted to the front;
-  /// perm lists their input indices; rank = accepted count.
-  void factor_select(int r, int c, double rel_tol) noexcept {
+  /// perm lists their input indices; rank = accepted count. `start` > 0 continues an earlier factor of the same r
+  /// rows whose first `start` columns were all accepted (perm[k] = k there): being left-looking, those columns'
+  /// reflectors and R are what a factor from scratch would compute, bit for bit.
+  void factor_select(int r, int c, double rel_tol, int start = 0) noexcept {
     rows = r;
     cols = c;
-    rank = 0;
-    for (int j = 0; j < c; ++j) {
+    rank = start;
+    for (int j = start; j < c; ++j) {
       if (rank >= r) break;
       double n0 = 0.0;
       for (int i = 0; i < r; ++i) n0 += m.coeff(i, j) * m.coeff(i, j);

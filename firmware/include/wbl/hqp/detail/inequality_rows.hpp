@@ -25,6 +25,7 @@ inline void leave_selection_mode(State& s) noexcept {
   s.basis.setZero();
   for (int j = 0; j < s.basis_dim; ++j) s.basis.coeffRef(s.selected_var[to_index(j)], j) = 1.0;
   s.basis_is_selection = false;
+  s.held_qr_cols = 0;
 }
 
 /// c_i x (in d's units).

@@ -58,8 +58,10 @@ inline void remove_from_w(State& s, int var) noexcept {
     const int v = s.working_set[to_index(j)];
     if (v != var) {
       s.working_set[to_index(k++)] = v;
-    } else if (j < s.vtv_factor_rows) {
-      s.vtv_factor_rows = j;  // the range-space factor's rows before the removed one stay valid
+    } else {
+      // the range-space factor's rows and the held QR's columns before the removed one stay valid
+      if (j < s.vtv_factor_rows) s.vtv_factor_rows = j;
+      if (j < s.held_qr_cols) s.held_qr_cols = j;
     }
   }
   s.working_size = k;
@@ -196,7 +198,10 @@ inline void drop_bounds_constant_on_z(State& s) noexcept {
     }
     s.working_set[to_index(k++)] = id;
   }
-  if (k < s.working_size) s.vtv_factor_rows = 0;  // the range-space factor's row order changed
+  if (k < s.working_size) {  // the range-space factor's and the held QR's column order changed
+    s.vtv_factor_rows = 0;
+    s.held_qr_cols = 0;
+  }
   s.working_size = k;
 }
 
@@ -212,7 +217,8 @@ inline void build_directions(State& s) noexcept {
     return;
   }
   const int w = s.working_size;
-  for (int c = 0; c < w; ++c) {
+  const int factored = s.held_qr_cols;  // columns of W already in held_qr (same Z, all accepted)
+  for (int c = factored; c < w; ++c) {
     const int var = s.working_set[to_index(c)];
     if (var < kN) {
       for (int i = 0; i < s.basis_dim; ++i) s.held_qr.m.coeffRef(i, c) = s.basis.coeff(var, i);
@@ -221,7 +227,7 @@ inline void build_directions(State& s) noexcept {
       row_in_basis(s, var - kN, col);
     }
   }
-  s.held_qr.factor_select(s.basis_dim, w, 1e-9);
+  s.held_qr.factor_select(s.basis_dim, w, 1e-9, factored);
   if (s.held_qr.rank < w) {
     std::array<int, kN> keep{};
     for (int k = 0; k < s.held_qr.rank; ++k) keep[to_index(k)] = s.working_set[to_index(s.held_qr.perm[to_index(k)])];
@@ -234,9 +240,13 @@ inline void build_directions(State& s) noexcept {
         s.bound_side[to_index(var)] = 0;
       }
     }
-    for (int k = 0; k < s.held_qr.rank; ++k) s.working_set[to_index(k)] = keep[to_index(k)];
+    for (int k = 0; k < s.held_qr.rank; ++k) {
+      s.working_set[to_index(k)] = keep[to_index(k)];
+      s.held_qr.perm[to_index(k)] = k;  // W is now the factor's columns in order
+    }
     s.working_size = s.held_qr.rank;
   }
+  s.held_qr_cols = s.working_size;
   const int wr = s.held_qr.rank;
   s.face_dim = s.basis_dim - wr;
   if (wr == 0) return;  // nothing held: P = I (p == r), and compute_step skips both products with it
@@ -510,6 +520,7 @@ template <typename State, typename Qr>
 inline void shrink_z(State& s, const Qr& qr, int c0, int n) noexcept {
   constexpr int kN = State::kN;
   using Vec = Eigen::Matrix<double, kN, 1>;
+  s.held_qr_cols = 0;  // a new Z
   if (s.basis_is_selection) {
     // Z_new = S basis: the basis columns scattered to the selected rows (in place when nothing is locked: S = I)
     const bool identity = s.basis_dim == kN;
@@ -744,6 +755,7 @@ template <typename State>
 template <int M, typename State>
 inline void shrink_basis_for_lower_levels(State& s, const Settings& cfg, const Eigen::Matrix<double, M, State::kN>& a,
                                           const std::array<int, State::kIds>& newly, int nl) noexcept {
+  s.held_qr_cols = 0;  // held_qr is reused below for Y_L', and Z changes
   // A Z with full column rank leaves no freedom for any lower level, whatever is locked: prove it before paying
   // for a basis shrink (the usual end of the last task level).
   if (s.range_space || (s.basis_dim <= M && factor_task_gram<M>(s, s.gram))) {
@@ -935,6 +947,7 @@ int Solver<N, Rows...>::solve_pass(const ProblemType& p, bool warm, int row_coun
   constexpr auto kIdx = std::make_index_sequence<sizeof...(Rows)>{};
   s.limit_hit = false;
   s.working_size = 0;
+  s.held_qr_cols = 0;
   s.basis_is_selection = true;
   s.basis_dim = 0;
   for (int i = 0; i < N; ++i) {

@@ -113,6 +113,10 @@ struct SolverState {
   Vec held_multipliers = Vec::Zero();  ///< mu, multipliers of W in working-set order (w)
 
   HouseholderQr<N, kIds> held_qr;            ///< QR of Y_W' (r x w), also of Y_L' (the rows a level locks)
+  /// Leading entries of W whose columns held_qr has factored (all accepted) for the current Z: appending to W keeps
+  /// them, removing position c keeps [0, c), a new Z or a reordered W clears them (build_directions goes on from
+  /// there instead of factoring Y_W' from scratch every iteration).
+  int held_qr_cols = 0;
   HouseholderQr<N, kMaxTaskRows> task_qr;    ///< pivoted QR of B' (p x M) / (A Z)' (r x M)
   HouseholderQr<kMaxRows, N> ls_qr;          ///< QR of the rank-deficient least-squares stage (M x rank)
   HouseholderQr<kMaxTaskRows, N> row_ls_qr;  ///< the same for the inequality-row level (M = kIneq)
