@@ -852,6 +852,8 @@ inline void reset_rows(State& s, const P& p, int row_count) noexcept {
   s.clean_task_rows = false;
   for (int i = 0; i < s.row_count; ++i) {
     const auto id = to_index(State::kN + i);
+    s.row_ct.col(i) = p.c.row(i).transpose();
+    s.row_abs_sum.coeffRef(i) = p.c.row(i).cwiseAbs().sum();
     s.row_bound.coeffRef(i) = p.d.coeff(i);
     s.row_violated[to_index(i)] = false;
     s.locked[id] = false;
@@ -1042,6 +1044,7 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
     out.active_rows = 0;
     s.row_count = 0;
     s.warm_valid = false;
+    s.prev_rows_held = false;
     return Status::kInvalidArgument;
   }
 
@@ -1049,8 +1052,13 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
   out.screening_iterations = 0;
   const bool warm = settings_.warm_start && s.warm_valid;
   out.flags.warm_started = warm;
-  int free_dim = solve_pass(p, warm, 0, out.flags.box_repaired);
-  if (p.row_count > 0) {
+  // Along a trajectory (warm start) whose previous answer held rows, the box-only answer almost surely violates one
+  // now: go straight to the row-aware pass (the same answer, without the screening).
+  const bool screen = p.row_count == 0 || !warm || !s.prev_rows_held;
+  int free_dim = screen ? solve_pass(p, warm, 0, out.flags.box_repaired) : 0;
+  if (!screen) {
+    free_dim = solve_pass(p, warm, p.row_count, out.flags.box_repaired);
+  } else if (p.row_count > 0) {
     // The rows are the top priority: if the box-only hierarchy's answer meets every row, it lies in the rows'
     // optimal set (zero violation) and is optimal for every level over that smaller feasible set, so it is the
     // answer with the rows too. Only a violated row (or a box-only pass that ran out of iterations) pays for the
@@ -1097,6 +1105,7 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
   }(kIdx);
   // clang-format on
   detail::write_row_result(s, p, out);
+  s.prev_rows_held = out.active_rows > 0;
   s.row_c = nullptr;
   s.prev_x = s.x;
   s.warm_valid = true;

@@ -55,6 +55,10 @@ struct SolverState {
   // --- Inequality rows (detail/inequality_rows.hpp) ---
   int row_count = 0;  ///< rows in use this solve (0: the box-only solver, nothing below is read)
   const Eigen::Matrix<double, kIneq, N>* row_c = nullptr;  ///< the caller's C, during solve() only
+  /// C' (N x kIneq, columns [0, row_count) set each pass): row i of C as a contiguous column, for the per-row
+  /// products of the ratio test and the working set.
+  Eigen::Matrix<double, N, kIneq> row_ct = Eigen::Matrix<double, N, kIneq>::Zero();
+  Eigen::Matrix<double, kIneq, 1> row_abs_sum = Eigen::Matrix<double, kIneq, 1>::Zero();  ///< sum_j |c_ij|
   Eigen::Matrix<double, kIneq, 1> row_bound =
       Eigen::Matrix<double, kIneq, 1>::Zero();  ///< d + w* (after the row level)
   std::array<bool, kIneq> row_violated{};       ///< in the row level's least-squares set (c_i x > d_i), then relaxed
@@ -125,6 +129,7 @@ struct SolverState {
   Vec prev_x = Vec::Zero();                ///< previous solve's solution (N)
   std::array<std::int8_t, N> prev_side{};  ///< previous solve's working set (bound side), 0 = free
   bool warm_valid = false;
+  bool prev_rows_held = false;  ///< the previous answer held (or relaxed) some inequality row
 
   int iterations = 0;      ///< active-set iterations of this solve, all levels
   bool limit_hit = false;  ///< Settings::max_iterations reached
