@@ -170,7 +170,8 @@ inline void update_residual(State& s, const Eigen::Matrix<double, M, State::kN>*
 /// (s.clean_task_rows): the box-only solver never gets here.
 template <int M, typename State>
 inline void zero_negligible_task_rows(State& s, const Eigen::Matrix<double, M, State::kN>* a) noexcept {
-  for (int i = 0; i < M; ++i) {
+  const int rows = s.row_task_rows >= 0 ? s.row_task_rows : M;  // the row level's rows after its packed ones are 0
+  for (int i = 0; i < rows; ++i) {
     double sq = 0.0;
     for (int j = 0; j < s.basis_dim; ++j) sq += s.task_in_basis.coeff(i, j) * s.task_in_basis.coeff(i, j);
     const double full = a == nullptr ? 1.0 : a->row(i).squaredNorm();
@@ -379,7 +380,11 @@ inline void compute_step(State& s, double rank_tol) noexcept {
     // B' Pi = Q R (pivoted, rank rho); B = Pi R' Q'; with t = Q' s: R' t = -Pi' resid, minimum norm t(rho:p) = 0.
     for (int i = 0; i < M; ++i)
       for (int j = 0; j < p; ++j) s.task_qr.m.coeffRef(j, i) = s.task_in_face.coeff(i, j);
-    s.task_qr.factor_pivoted(p, M, rank_tol, std::sqrt(gram_floor));
+    // The row level's rows after its packed ones are zero columns of B': never pivots, left zero by the
+    // reflections, so factoring only the packed ones gives the same factor.
+    const int qr_cols = s.row_task_rows >= 0 ? s.row_task_rows : M;
+    s.task_qr.factor_pivoted(p, qr_cols, rank_tol, std::sqrt(gram_floor));
+    for (int j = qr_cols; j < M; ++j) s.task_qr.perm[to_index(j)] = j;
     const int rho = s.task_qr.rank;
     if (rho == 0) return;
     for (int j = 0; j < M; ++j) task_scratch.coeffRef(j) = -s.residual.coeff(s.task_qr.perm[to_index(j)]);
@@ -388,7 +393,7 @@ inline void compute_step(State& s, double rank_tol) noexcept {
     } else {
       for (int i = 0; i < rho; ++i)
         for (int j = 0; j < M; ++j) ls_qr.m.coeffRef(j, i) = j >= i ? s.task_qr.m.coeff(i, j) : 0.0;
-      ls_qr.factor_select(M, rho, 0.0);
+      ls_qr.factor_select(qr_cols, rho, 0.0);  // rows from qr_cols on are zero
       ls_qr.apply_qt(task_scratch);
       ls_qr.solve_r(task_scratch, ls_qr.rank);
     }
@@ -578,7 +583,9 @@ inline void assemble_level(State& s, const Eigen::Matrix<double, M, State::kN>* 
     s.gram_unlocked.template topLeftCorner<M, M>().noalias() = s.task_in_basis.template topRows<M>().lazyProduct(
         s.task_in_basis.template topRows<M>().transpose());  // columns >= r are zero
   }
-  s.range_space = s.basis_dim <= M && factor_task_gram<M>(s, s.hessian_factor);
+  // (The row level's A Z has rank <= its packed rows: full column rank needs at least r of them.)
+  const int nonzero_rows = s.row_task_rows >= 0 ? s.row_task_rows : M;
+  s.range_space = s.basis_dim <= nonzero_rows && factor_task_gram<M>(s, s.hessian_factor);
   s.vtv_factor_rows = 0;
   s.v_by_var_valid.fill(false);
 }
