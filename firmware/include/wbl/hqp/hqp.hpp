@@ -181,7 +181,7 @@ class Solver {
 
  private:
   /// One pass of the hierarchy over the first row_count rows (solver_impl.hpp).
-  [[nodiscard]] int solve_pass(const ProblemType& p, bool warm, int row_count, bool& box_repaired) noexcept;
+  [[nodiscard]] int run_pass(const ProblemType& p, bool warm, int row_count, bool& box_repaired) noexcept;
 
   Settings settings_{};
   detail::SolverState<N, Rows...> state_{};

@@ -951,7 +951,7 @@ Status Solver<N, Rows...>::configure(const Settings& cfg) noexcept {
 /// (repaired), the start (warm: s.prev_x and s.prev_side; cold: the box midpoint), the inequality-row level, the task
 /// levels and the tie-break. Its iterations add to s.iterations. Returns the freedom left after the task levels.
 template <int N, int... Rows>
-int Solver<N, Rows...>::solve_pass(const ProblemType& p, bool warm, int row_count, bool& box_repaired) noexcept {
+int Solver<N, Rows...>::run_pass(const ProblemType& p, bool warm, int row_count, bool& box_repaired) noexcept {
   auto& s = state_;
   constexpr auto kIdx = std::make_index_sequence<sizeof...(Rows)>{};
   s.limit_hit = false;
@@ -1062,9 +1062,9 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
   // Along a trajectory (warm start) whose previous answer held rows, the box-only answer almost surely violates one
   // now: go straight to the row-aware pass (the same answer, without the screening).
   const bool screen = p.row_count == 0 || !warm || !s.prev_rows_held;
-  int free_dim = screen ? solve_pass(p, warm, 0, out.flags.box_repaired) : 0;
+  int free_dim = screen ? run_pass(p, warm, 0, out.flags.box_repaired) : 0;
   if (!screen) {
-    free_dim = solve_pass(p, warm, p.row_count, out.flags.box_repaired);
+    free_dim = run_pass(p, warm, p.row_count, out.flags.box_repaired);
   } else if (p.row_count > 0) {
     // The rows are the top priority: if the box-only hierarchy's answer meets every row, it lies in the rows'
     // optimal set (zero violation) and is optimal for every level over that smaller feasible set, so it is the
@@ -1075,7 +1075,7 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
       out.screening_iterations = s.iterations;
       s.iterations = 0;
       out.flags.box_repaired = false;
-      free_dim = solve_pass(p, warm, p.row_count, out.flags.box_repaired);
+      free_dim = run_pass(p, warm, p.row_count, out.flags.box_repaired);
     } else {
       detail::reset_rows(s, p, p.row_count);
       detail::hold_rows_met_with_equality(s, p);
