@@ -317,6 +317,39 @@ std::uint64_t box_only_answers_hash(bool nan_rows, bool* ok) {
   return h;
 }
 
+TEST(HqpRows, RowsTheBoxOnlyAnswerMeetsGiveExactlyTheBoxOnlyAnswerAndViolatedRowsGetTheirOwnIterationBudget) {
+  // Rows far from binding: the answer is the box-only solver's, bit for bit, with no row-aware pass. Rows that cut
+  // the box-only answer: the row-aware pass runs (screening_iterations counts the discarded box-only pass) and its
+  // own iterations stay within Settings::max_iterations.
+  WholeBodyHqp with_rows, box_only;
+  Settings st;
+  st.warm_start = false;
+  ASSERT_EQ(with_rows.configure(st), Status::kOk);
+  ASSERT_EQ(box_only.configure(st), Status::kOk);
+  WholeBodyHqpResult r, rb;
+  Generator g(0x0e1f);
+  int screened = 0;
+  for (int k = 0; k < 400; ++k) {
+    Sample smp = g.next(k % 2 == 0 ? Family::kReachable : Family::kSaturated);
+    add_rows(g, smp.p, k % 4 < 2 ? RowFamily::kInactive : RowFamily::kFeasibleActive);
+    WholeBodyHqpProblem q = smp.p;
+    q.row_count = 0;
+    ASSERT_EQ(with_rows.solve(smp.p, r), Status::kOk);
+    ASSERT_EQ(box_only.solve(q, rb), Status::kOk);
+    if (k % 4 < 2) {
+      EXPECT_EQ(std::memcmp(r.x.data(), rb.x.data(), sizeof(double) * 10), 0) << k;
+      EXPECT_EQ(r.iterations, rb.iterations) << k;
+      EXPECT_EQ(r.screening_iterations, 0) << k;
+      EXPECT_EQ(r.active_rows, 0) << k;
+    } else if (r.screening_iterations > 0) {
+      ++screened;
+      EXPECT_EQ(r.screening_iterations, rb.iterations) << k;
+      EXPECT_LE(r.iterations, st.max_iterations) << k;
+    }
+  }
+  EXPECT_GT(screened, 50);
+}
+
 TEST(HqpRows, RowCountZeroIgnoresTheRowBlockAndReproducesTheBoxOnlySolverBitForBit) {
   bool ok_nan = false, ok_zero = false;
   const std::uint64_t h = box_only_answers_hash(true, &ok_nan);
