@@ -134,7 +134,7 @@ struct Result {
   Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();  ///< the solution (always inside the box)
   Outcome outcome = Outcome::kInvalidInput;
   Flags flags{};
-  int iterations = 0;                      ///< active-set iterations of the answer's pass, all levels + tie-break
+  int iterations = 0;  ///< active-set iterations of the answer's pass, all levels + tie-break
   /// With rows that the box-only answer violates: the iterations of the discarded box-only screening pass (each
   /// pass has Settings::max_iterations of its own); 0 otherwise.
   int screening_iterations = 0;

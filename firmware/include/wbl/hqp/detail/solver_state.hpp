@@ -116,7 +116,7 @@ struct SolverState {
   Vec range_rhs = Vec::Zero();         ///< y = L^-1 (AZ)' resid (r), then y + V mu
   Vec held_multipliers = Vec::Zero();  ///< mu, multipliers of W in working-set order (w)
 
-  HouseholderQr<N, kIds> held_qr;            ///< QR of Y_W' (r x w), also of Y_L' (the rows a level locks)
+  HouseholderQr<N, kIds> held_qr;  ///< QR of Y_W' (r x w), also of Y_L' (the rows a level locks)
   /// Leading entries of W whose columns held_qr has factored (all accepted) for the current Z: appending to W keeps
   /// them, removing position c keeps [0, c), a new Z or a reordered W clears them (build_directions goes on from
   /// there instead of factoring Y_W' from scratch every iteration).
