@@ -31,13 +31,13 @@ inline void leave_selection_mode(State& s) noexcept {
 /// c_i x (in d's units).
 template <typename State>
 [[nodiscard]] inline double row_value(const State& s, int row) noexcept {
-  return s.row_ct.col(row).dot(s.x);
+  return s.row_c->row(row).dot(s.x.transpose());
 }
 
 /// out(0:r) = (c_i Z)' (explicit Z).
 template <typename State, typename V>
 inline void row_in_basis(const State& s, int row, V& out) noexcept {
-  for (int j = 0; j < s.basis_dim; ++j) out.coeffRef(j) = s.row_ct.col(row).dot(s.basis.col(j));
+  for (int j = 0; j < s.basis_dim; ++j) out.coeffRef(j) = s.row_c->row(row).dot(s.basis.col(j).transpose());
 }
 
 /// Holds row i at c_i x = d_i (x is not moved: the ratio test put it there).
@@ -62,10 +62,10 @@ inline void ratio_test_rows(State& s, double& alpha, int& block) noexcept {
   for (int i = 0; i < s.row_count; ++i) {
     const auto id = to_index(kN + i);
     if (s.locked[id] || s.in_working_set[id]) continue;
-    const auto c = s.row_ct.col(i);
-    const double cs = c.dot(s.step);
+    const auto c = s.row_c->row(i);
+    const double cs = c.dot(s.step.transpose());
     const double thr = 1e-12 * step_max * s.row_abs_sum.coeff(i);
-    const double room = s.row_bound.coeff(i) - c.dot(s.x);  // < 0 for a violated row
+    const double room = s.row_bound.coeff(i) - c.dot(s.x.transpose());  // < 0 for a violated row
     if (s.row_violated[to_index(i)]) {
       if (cs < -thr && -room < alpha * -cs) {
         alpha = room / cs;  // > 0: room < 0 and cs < 0
@@ -96,7 +96,7 @@ template <typename State, typename V>
   for (int i = 0; i < s.row_count; ++i) {
     const auto id = to_index(kN + i);
     if (s.locked[id] || s.in_working_set[id] || s.row_violated[to_index(i)]) return false;
-    if (s.row_ct.col(i).dot(x_new) > s.row_bound.coeff(i)) return false;
+    if (s.row_c->row(i).dot(x_new.transpose()) > s.row_bound.coeff(i)) return false;
   }
   return true;
 }

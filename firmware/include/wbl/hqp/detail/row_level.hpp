@@ -47,7 +47,7 @@ inline void build_violated_task(State& s) noexcept {
 /// Rounding floor of row i's violation at x (relative to the terms of c_i x - d_i).
 template <typename State>
 [[nodiscard]] inline double violation_floor(const State& s, int row) noexcept {
-  const double terms = s.row_ct.col(row).cwiseAbs().dot(s.x.cwiseAbs()) + std::fabs(s.row_bound(row));
+  const double terms = s.row_c->row(row).cwiseAbs().dot(s.x.cwiseAbs().transpose()) + std::fabs(s.row_bound(row));
   return 1e-10 * terms;
 }
 

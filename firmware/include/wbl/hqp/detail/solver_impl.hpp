@@ -859,7 +859,6 @@ inline void reset_rows(State& s, const P& p, int row_count) noexcept {
   s.clean_task_rows = false;
   for (int i = 0; i < s.row_count; ++i) {
     const auto id = to_index(State::kN + i);
-    s.row_ct.col(i) = p.c.row(i).transpose();
     s.row_abs_sum.coeffRef(i) = p.c.row(i).cwiseAbs().sum();
     s.row_bound.coeffRef(i) = p.d.coeff(i);
     s.row_violated[to_index(i)] = false;

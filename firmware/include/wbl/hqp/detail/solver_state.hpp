@@ -55,10 +55,8 @@ struct SolverState {
   // --- Inequality rows (detail/inequality_rows.hpp) ---
   int row_count = 0;  ///< rows in use this solve (0: the box-only solver, nothing below is read)
   const Eigen::Matrix<double, kIneq, N>* row_c = nullptr;  ///< the caller's C, during solve() only
-  /// C' (N x kIneq, columns [0, row_count) set each pass): row i of C as a contiguous column, for the per-row
-  /// products of the ratio test and the working set.
-  Eigen::Matrix<double, N, kIneq> row_ct = Eigen::Matrix<double, N, kIneq>::Zero();
-  Eigen::Matrix<double, kIneq, 1> row_abs_sum = Eigen::Matrix<double, kIneq, 1>::Zero();  ///< sum_j |c_ij|
+  /// sum_j |c_ij| per row (set each pass), the ratio test's rounding scale
+  Eigen::Matrix<double, kIneq, 1> row_abs_sum = Eigen::Matrix<double, kIneq, 1>::Zero();
   Eigen::Matrix<double, kIneq, 1> row_bound =
       Eigen::Matrix<double, kIneq, 1>::Zero();  ///< d + w* (after the row level)
   std::array<bool, kIneq> row_violated{};       ///< in the row level's least-squares set (c_i x > d_i), then relaxed
