@@ -25,6 +25,7 @@ inline void leave_selection_mode(State& s) noexcept {
   s.basis.setZero();
   for (int j = 0; j < s.basis_dim; ++j) s.basis.coeffRef(s.selected_var[to_index(j)], j) = 1.0;
   s.basis_is_selection = false;
+  s.held_qr_cols = 0;
 }
 
 /// c_i x (in d's units).
@@ -63,7 +64,7 @@ inline void ratio_test_rows(State& s, double& alpha, int& block) noexcept {
     if (s.locked[id] || s.in_working_set[id]) continue;
     const auto c = s.row_c->row(i);
     const double cs = c.dot(s.step.transpose());
-    const double thr = 1e-12 * step_max * c.cwiseAbs().sum();
+    const double thr = 1e-12 * step_max * s.row_abs_sum.coeff(i);
     const double room = s.row_bound.coeff(i) - c.dot(s.x.transpose());  // < 0 for a violated row
     if (s.row_violated[to_index(i)]) {
       if (cs < -thr && -room < alpha * -cs) {

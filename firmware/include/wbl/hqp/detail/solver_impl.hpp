@@ -58,8 +58,10 @@ inline void remove_from_w(State& s, int var) noexcept {
     const int v = s.working_set[to_index(j)];
     if (v != var) {
       s.working_set[to_index(k++)] = v;
-    } else if (j < s.vtv_factor_rows) {
-      s.vtv_factor_rows = j;  // the range-space factor's rows before the removed one stay valid
+    } else {
+      // the range-space factor's rows and the held QR's columns before the removed one stay valid
+      if (j < s.vtv_factor_rows) s.vtv_factor_rows = j;
+      if (j < s.held_qr_cols) s.held_qr_cols = j;
     }
   }
   s.working_size = k;
@@ -168,7 +170,8 @@ inline void update_residual(State& s, const Eigen::Matrix<double, M, State::kN>*
 /// (s.clean_task_rows): the box-only solver never gets here.
 template <int M, typename State>
 inline void zero_negligible_task_rows(State& s, const Eigen::Matrix<double, M, State::kN>* a) noexcept {
-  for (int i = 0; i < M; ++i) {
+  const int rows = s.row_task_rows >= 0 ? s.row_task_rows : M;  // the row level's rows after its packed ones are 0
+  for (int i = 0; i < rows; ++i) {
     double sq = 0.0;
     for (int j = 0; j < s.basis_dim; ++j) sq += s.task_in_basis.coeff(i, j) * s.task_in_basis.coeff(i, j);
     const double full = a == nullptr ? 1.0 : a->row(i).squaredNorm();
@@ -196,7 +199,10 @@ inline void drop_bounds_constant_on_z(State& s) noexcept {
     }
     s.working_set[to_index(k++)] = id;
   }
-  if (k < s.working_size) s.vtv_factor_rows = 0;  // the range-space factor's row order changed
+  if (k < s.working_size) {  // the range-space factor's and the held QR's column order changed
+    s.vtv_factor_rows = 0;
+    s.held_qr_cols = 0;
+  }
   s.working_size = k;
 }
 
@@ -212,7 +218,8 @@ inline void build_directions(State& s) noexcept {
     return;
   }
   const int w = s.working_size;
-  for (int c = 0; c < w; ++c) {
+  const int factored = s.held_qr_cols;  // columns of W already in held_qr (same Z, all accepted)
+  for (int c = factored; c < w; ++c) {
     const int var = s.working_set[to_index(c)];
     if (var < kN) {
       for (int i = 0; i < s.basis_dim; ++i) s.held_qr.m.coeffRef(i, c) = s.basis.coeff(var, i);
@@ -221,7 +228,7 @@ inline void build_directions(State& s) noexcept {
       row_in_basis(s, var - kN, col);
     }
   }
-  s.held_qr.factor_select(s.basis_dim, w, 1e-9);
+  s.held_qr.factor_select(s.basis_dim, w, 1e-9, factored);
   if (s.held_qr.rank < w) {
     std::array<int, kN> keep{};
     for (int k = 0; k < s.held_qr.rank; ++k) keep[to_index(k)] = s.working_set[to_index(s.held_qr.perm[to_index(k)])];
@@ -234,9 +241,13 @@ inline void build_directions(State& s) noexcept {
         s.bound_side[to_index(var)] = 0;
       }
     }
-    for (int k = 0; k < s.held_qr.rank; ++k) s.working_set[to_index(k)] = keep[to_index(k)];
+    for (int k = 0; k < s.held_qr.rank; ++k) {
+      s.working_set[to_index(k)] = keep[to_index(k)];
+      s.held_qr.perm[to_index(k)] = k;  // W is now the factor's columns in order
+    }
     s.working_size = s.held_qr.rank;
   }
+  s.held_qr_cols = s.working_size;
   const int wr = s.held_qr.rank;
   s.face_dim = s.basis_dim - wr;
   if (wr == 0) return;  // nothing held: P = I (p == r), and compute_step skips both products with it
@@ -264,6 +275,35 @@ template <int M, typename State>
   } else {
     return s.row_task_scratch;
   }
+}
+
+/// The inequality-row level's step when its k packed task rows (s.row_task_rows, the violated rows) are fewer than
+/// the face's p directions: the minimum-norm solution s = -B' (B B')^-1 resid from the k x k normal matrix of those
+/// rows (the padded M x M one is singular, and p x p B'B has rank <= k). False if B B' fails its pivot floor
+/// (dependent violated rows): the caller then takes the pivoted QR path.
+template <int M, typename State>
+[[nodiscard]] inline bool packed_rows_wide_step(State& s, int p, double chol_rel, double gram_floor) noexcept {
+  auto& scratch = ls_stage_scratch<M>(s);
+  const int k = s.row_task_rows;
+  if (k == 0) {  // no violated row: the level's objective is zero on the face
+    for (int j = 0; j < p; ++j) s.face_step.coeffRef(j) = 0.0;
+    return true;
+  }
+  for (int j = 0; j < k; ++j)
+    for (int i = j; i < k; ++i) {
+      double v = 0.0;
+      for (int l = 0; l < p; ++l) v += s.task_in_face.coeff(i, l) * s.task_in_face.coeff(j, l);
+      s.gram.coeffRef(i, j) = v;
+    }
+  if (!cholesky(s.gram, k, chol_rel, gram_floor)) return false;
+  for (int i = 0; i < k; ++i) scratch.coeffRef(i) = -s.residual.coeff(i);
+  cholesky_solve(s.gram, k, scratch);
+  for (int j = 0; j < p; ++j) {
+    double v = 0.0;
+    for (int i = 0; i < k; ++i) v += s.task_in_face.coeff(i, j) * scratch.coeff(i);
+    s.face_step.coeffRef(j) = v;
+  }
+  return true;
 }
 
 /// Minimum-norm least-squares step: s = argmin ||B s + resid||, B = At P; then du = P s, step = Z du.
@@ -299,7 +339,9 @@ inline void compute_step(State& s, double rank_tol) noexcept {
   // Normal equations with Cholesky (fast path); rank-deficient or badly conditioned -> pivoted QR (exact path).
   constexpr double kCholRel = 1e-10;  // pivot floor relative to the largest diagonal, i.e. cond(B) <~ 1e5
   bool done = false;
-  if (p <= M) {
+  if (s.row_task_rows >= 0 && p > s.row_task_rows) {
+    done = packed_rows_wide_step<M>(s, p, kCholRel, gram_floor);
+  } else if (p <= M) {
     for (int j = 0; j < p; ++j)
       for (int i = j; i < p; ++i)
         s.gram.coeffRef(i, j) = s.task_in_face.col(i).template head<M>().dot(s.task_in_face.col(j).template head<M>());
@@ -338,7 +380,11 @@ inline void compute_step(State& s, double rank_tol) noexcept {
     // B' Pi = Q R (pivoted, rank rho); B = Pi R' Q'; with t = Q' s: R' t = -Pi' resid, minimum norm t(rho:p) = 0.
     for (int i = 0; i < M; ++i)
       for (int j = 0; j < p; ++j) s.task_qr.m.coeffRef(j, i) = s.task_in_face.coeff(i, j);
-    s.task_qr.factor_pivoted(p, M, rank_tol, std::sqrt(gram_floor));
+    // The row level's rows after its packed ones are zero columns of B': never pivots, left zero by the
+    // reflections, so factoring only the packed ones gives the same factor.
+    const int qr_cols = s.row_task_rows >= 0 ? s.row_task_rows : M;
+    s.task_qr.factor_pivoted(p, qr_cols, rank_tol, std::sqrt(gram_floor));
+    for (int j = qr_cols; j < M; ++j) s.task_qr.perm[to_index(j)] = j;
     const int rho = s.task_qr.rank;
     if (rho == 0) return;
     for (int j = 0; j < M; ++j) task_scratch.coeffRef(j) = -s.residual.coeff(s.task_qr.perm[to_index(j)]);
@@ -347,7 +393,7 @@ inline void compute_step(State& s, double rank_tol) noexcept {
     } else {
       for (int i = 0; i < rho; ++i)
         for (int j = 0; j < M; ++j) ls_qr.m.coeffRef(j, i) = j >= i ? s.task_qr.m.coeff(i, j) : 0.0;
-      ls_qr.factor_select(M, rho, 0.0);
+      ls_qr.factor_select(qr_cols, rho, 0.0);  // rows from qr_cols on are zero
       ls_qr.apply_qt(task_scratch);
       ls_qr.solve_r(task_scratch, ls_qr.rank);
     }
@@ -479,6 +525,7 @@ template <typename State, typename Qr>
 inline void shrink_z(State& s, const Qr& qr, int c0, int n) noexcept {
   constexpr int kN = State::kN;
   using Vec = Eigen::Matrix<double, kN, 1>;
+  s.held_qr_cols = 0;  // a new Z
   if (s.basis_is_selection) {
     // Z_new = S basis: the basis columns scattered to the selected rows (in place when nothing is locked: S = I)
     const bool identity = s.basis_dim == kN;
@@ -536,7 +583,9 @@ inline void assemble_level(State& s, const Eigen::Matrix<double, M, State::kN>* 
     s.gram_unlocked.template topLeftCorner<M, M>().noalias() = s.task_in_basis.template topRows<M>().lazyProduct(
         s.task_in_basis.template topRows<M>().transpose());  // columns >= r are zero
   }
-  s.range_space = s.basis_dim <= M && factor_task_gram<M>(s, s.hessian_factor);
+  // (The row level's A Z has rank <= its packed rows: full column rank needs at least r of them.)
+  const int nonzero_rows = s.row_task_rows >= 0 ? s.row_task_rows : M;
+  s.range_space = s.basis_dim <= nonzero_rows && factor_task_gram<M>(s, s.hessian_factor);
   s.vtv_factor_rows = 0;
   s.v_by_var_valid.fill(false);
 }
@@ -713,6 +762,7 @@ template <typename State>
 template <int M, typename State>
 inline void shrink_basis_for_lower_levels(State& s, const Settings& cfg, const Eigen::Matrix<double, M, State::kN>& a,
                                           const std::array<int, State::kIds>& newly, int nl) noexcept {
+  s.held_qr_cols = 0;  // held_qr is reused below for Y_L', and Z changes
   // A Z with full column rank leaves no freedom for any lower level, whatever is locked: prove it before paying
   // for a basis shrink (the usual end of the last task level).
   if (s.range_space || (s.basis_dim <= M && factor_task_gram<M>(s, s.gram))) {
@@ -801,20 +851,58 @@ template <int M, int N>
   return acc.squaredNorm();
 }
 
-/// Solve start for the inequality rows: bounds d, nothing held, locked or violated.
+/// Pass start for the first `row_count` inequality rows: bounds d, nothing held, locked or violated.
 template <typename State, typename P>
-inline void reset_rows(State& s, const P& p) noexcept {
-  s.row_count = p.row_count;
+inline void reset_rows(State& s, const P& p, int row_count) noexcept {
+  s.row_count = row_count;
   s.row_c = &p.c;
   s.clean_task_rows = false;
   for (int i = 0; i < s.row_count; ++i) {
     const auto id = to_index(State::kN + i);
+    s.row_abs_sum.coeffRef(i) = p.c.row(i).cwiseAbs().sum();
     s.row_bound.coeffRef(i) = p.d.coeff(i);
     s.row_violated[to_index(i)] = false;
     s.locked[id] = false;
     s.in_working_set[id] = false;
     s.bound_side[id] = 0;
     s.multiplier[id] = 0.0;
+  }
+}
+
+/// The next solve's warm start (and the row-aware pass's start): the side of every bound held or locked at x.
+template <typename State>
+inline void remember_working_set(State& s) noexcept {
+  for (int i = 0; i < State::kN; ++i) {
+    const auto ui = to_index(i);
+    const bool held = !s.fixed[ui] && (s.in_working_set[ui] || s.locked[ui]);
+    s.prev_side[ui] = held ? s.bound_side[ui] : static_cast<std::int8_t>(0);
+  }
+}
+
+/// Rounding floor of c_i x - d_i at x for the box-only answer's row check (relative to the terms of c_i x - d_i;
+/// a hundredth of the row level's violation_floor, well inside the callers' 1e-9 row tolerance).
+template <typename State, typename P>
+[[nodiscard]] inline double row_met_floor(const State& s, const P& p, int row) noexcept {
+  return 1e-12 * (p.c.row(row).cwiseAbs().dot(s.x.cwiseAbs().transpose()) + std::fabs(p.d.coeff(row)));
+}
+
+/// True iff x meets every row c_i x <= d_i (within row_met_floor).
+template <typename State, typename P>
+[[nodiscard]] inline bool box_answer_meets_rows(const State& s, const P& p) noexcept {
+  for (int i = 0; i < p.row_count; ++i)
+    if (p.c.row(i).dot(s.x.transpose()) - p.d.coeff(i) > row_met_floor(s, p, i)) return false;
+  return true;
+}
+
+/// At the box-only answer (every row met): the rows met with equality count as held (RowState::kActive), as a
+/// row held at that point by the row-aware pass would (its multiplier is zero there).
+template <typename State, typename P>
+inline void hold_rows_met_with_equality(State& s, const P& p) noexcept {
+  for (int i = 0; i < s.row_count; ++i) {
+    if (p.d.coeff(i) - p.c.row(i).dot(s.x.transpose()) > row_met_floor(s, p, i)) continue;
+    const auto id = to_index(State::kN + i);
+    s.in_working_set[id] = true;
+    s.bound_side[id] = 1;
   }
 }
 
@@ -858,49 +946,18 @@ Status Solver<N, Rows...>::configure(const Settings& cfg) noexcept {
   return Status::kOk;
 }
 
+/// One pass of the hierarchy over the first `row_count` of the problem's rows (0: the box-only solver): the box
+/// (repaired), the start (warm: s.prev_x and s.prev_side; cold: the box midpoint), the inequality-row level, the task
+/// levels and the tie-break. Its iterations add to s.iterations. Returns the freedom left after the task levels.
 template <int N, int... Rows>
-Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept {
+int Solver<N, Rows...>::run_pass(const ProblemType& p, bool warm, int row_count, bool& box_repaired) noexcept {
   auto& s = state_;
   constexpr auto kIdx = std::make_index_sequence<sizeof...(Rows)>{};
-
-  bool finite = detail::all_finite(p.lo) && detail::all_finite(p.hi) && detail::all_finite(p.x_tie);
-  const bool rows_valid = p.row_count >= 0 && p.row_count <= ProblemType::kMaxRows;
-  if (rows_valid && p.row_count > 0) {
-    finite = finite && detail::all_finite(p.c.topRows(p.row_count)) && detail::all_finite(p.d.head(p.row_count));
-  }
-  finite = finite && rows_valid;
-  // clang-format 14 splits an immediately invoked template lambda (llvm-project#68913)
-  // clang-format off
-  [&]<std::size_t... K>(std::index_sequence<K...>) {
-    ((finite = finite && detail::all_finite(std::get<K>(p.levels).a) && detail::all_finite(std::get<K>(p.levels).b)),
-     ...);
-  }(kIdx);
-  // clang-format on
-  out.flags = Flags{};
-  if (!finite) {
-    out.x.setZero();
-    out.outcome = Outcome::kInvalidInput;
-    out.flags.invalid_input = true;
-    out.iterations = 0;
-    out.objective.fill(0.0);
-    out.bound.fill(BoundState::kFree);
-    out.locked_at.fill(-1);
-    out.active_bounds = 0;
-    out.free_dim = 0;
-    out.row.fill(RowState::kInactive);
-    out.row_violation = 0.0;
-    out.active_rows = 0;
-    s.row_count = 0;
-    s.warm_valid = false;
-    return Status::kInvalidArgument;
-  }
-
-  s.iterations = 0;
   s.limit_hit = false;
   s.working_size = 0;
+  s.held_qr_cols = 0;
   s.basis_is_selection = true;
   s.basis_dim = 0;
-  const bool warm = settings_.warm_start && s.warm_valid;
   for (int i = 0; i < N; ++i) {
     const auto ui = to_index(i);
     double lo = p.lo.coeff(i);
@@ -909,7 +966,7 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
       const double mid = 0.5 * (lo + hi);
       lo = mid;
       hi = mid;
-      out.flags.box_repaired = true;
+      box_repaired = true;
     }
     s.lo.coeffRef(i) = lo;
     s.hi.coeffRef(i) = hi;
@@ -935,11 +992,9 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
       s.x.coeffRef(i) = 0.5 * (lo + hi);
     }
   }
-  out.flags.warm_started = warm;
-  detail::reset_rows(s, p);
+  detail::reset_rows(s, p, row_count);
   if (s.row_count > 0 && s.basis_dim > 0) detail::run_row_level(s, settings_);
 
-  int free_dim = s.basis_dim;
   // clang-format 14 splits an immediately invoked template lambda (llvm-project#68913)
   // clang-format off
   [&]<std::size_t... K>(std::index_sequence<K...>) {
@@ -951,10 +1006,79 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
      ...);
   }(kIdx);
   // clang-format on
-  free_dim = s.basis_dim;
+  const int free_dim = s.basis_dim;
   if (settings_.tie_break && !s.limit_hit && s.basis_dim > 0) {
     detail::run_level<N>(s, settings_, static_cast<const Eigen::Matrix<double, N, N>*>(nullptr), p.x_tie, kLevels,
                          false, false);
+  }
+
+  return free_dim;
+}
+
+template <int N, int... Rows>
+Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept {
+  auto& s = state_;
+  constexpr auto kIdx = std::make_index_sequence<sizeof...(Rows)>{};
+
+  bool finite = detail::all_finite(p.lo) && detail::all_finite(p.hi) && detail::all_finite(p.x_tie);
+  const bool rows_valid = p.row_count >= 0 && p.row_count <= ProblemType::kMaxRows;
+  if (rows_valid && p.row_count > 0) {
+    finite = finite && detail::all_finite(p.c.topRows(p.row_count)) && detail::all_finite(p.d.head(p.row_count));
+  }
+  finite = finite && rows_valid;
+  // clang-format 14 splits an immediately invoked template lambda (llvm-project#68913)
+  // clang-format off
+  [&]<std::size_t... K>(std::index_sequence<K...>) {
+    ((finite = finite && detail::all_finite(std::get<K>(p.levels).a) && detail::all_finite(std::get<K>(p.levels).b)),
+     ...);
+  }(kIdx);
+  // clang-format on
+  out.flags = Flags{};
+  if (!finite) {
+    out.x.setZero();
+    out.outcome = Outcome::kInvalidInput;
+    out.flags.invalid_input = true;
+    out.iterations = 0;
+    out.screening_iterations = 0;
+    out.objective.fill(0.0);
+    out.bound.fill(BoundState::kFree);
+    out.locked_at.fill(-1);
+    out.active_bounds = 0;
+    out.free_dim = 0;
+    out.row.fill(RowState::kInactive);
+    out.row_violation = 0.0;
+    out.active_rows = 0;
+    s.row_count = 0;
+    s.warm_valid = false;
+    s.prev_rows_held = false;
+    return Status::kInvalidArgument;
+  }
+
+  s.iterations = 0;
+  out.screening_iterations = 0;
+  const bool warm = settings_.warm_start && s.warm_valid;
+  out.flags.warm_started = warm;
+  // Along a trajectory (warm start) whose previous answer held rows, the box-only answer almost surely violates one
+  // now: go straight to the row-aware pass (the same answer, without the screening).
+  const bool screen = p.row_count == 0 || !warm || !s.prev_rows_held;
+  int free_dim = screen ? run_pass(p, warm, 0, out.flags.box_repaired) : 0;
+  if (!screen) {
+    free_dim = run_pass(p, warm, p.row_count, out.flags.box_repaired);
+  } else if (p.row_count > 0) {
+    // The rows are the top priority: if the box-only hierarchy's answer meets every row, it lies in the rows'
+    // optimal set (zero violation) and is optimal for every level over that smaller feasible set, so it is the
+    // answer with the rows too. Only a violated row (or a box-only pass that ran out of iterations) pays for the
+    // row-aware pass, which starts again from the same start with its own Settings::max_iterations: the box-only
+    // pass was a screening whose iterate it discards (Result::screening_iterations).
+    if (s.limit_hit || !detail::box_answer_meets_rows(s, p)) {
+      out.screening_iterations = s.iterations;
+      s.iterations = 0;
+      out.flags.box_repaired = false;
+      free_dim = run_pass(p, warm, p.row_count, out.flags.box_repaired);
+    } else {
+      detail::reset_rows(s, p, p.row_count);
+      detail::hold_rows_met_with_equality(s, p);
+    }
   }
 
   out.x = s.x;
@@ -974,9 +1098,8 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
     out.bound[ui] = b;
     out.locked_at[ui] = s.fixed[ui] ? static_cast<std::int8_t>(-1) : s.locked_at[ui];
     out.active_bounds += b != BoundState::kFree ? 1 : 0;
-    s.prev_side[ui] =
-        (b == BoundState::kLower || b == BoundState::kUpper) ? s.bound_side[ui] : static_cast<std::int8_t>(0);
   }
+  detail::remember_working_set(s);
   // clang-format 14 splits an immediately invoked template lambda (llvm-project#68913)
   // clang-format off
   [&]<std::size_t... K>(std::index_sequence<K...>) {
@@ -988,6 +1111,7 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
   }(kIdx);
   // clang-format on
   detail::write_row_result(s, p, out);
+  s.prev_rows_held = out.active_rows > 0;
   s.row_c = nullptr;
   s.prev_x = s.x;
   s.warm_valid = true;

@@ -55,6 +55,8 @@ struct SolverState {
   // --- Inequality rows (detail/inequality_rows.hpp) ---
   int row_count = 0;  ///< rows in use this solve (0: the box-only solver, nothing below is read)
   const Eigen::Matrix<double, kIneq, N>* row_c = nullptr;  ///< the caller's C, during solve() only
+  /// sum_j |c_ij| per row (set each pass), the ratio test's rounding scale
+  Eigen::Matrix<double, kIneq, 1> row_abs_sum = Eigen::Matrix<double, kIneq, 1>::Zero();
   Eigen::Matrix<double, kIneq, 1> row_bound =
       Eigen::Matrix<double, kIneq, 1>::Zero();  ///< d + w* (after the row level)
   std::array<bool, kIneq> row_violated{};       ///< in the row level's least-squares set (c_i x > d_i), then relaxed
@@ -62,6 +64,9 @@ struct SolverState {
   /// The row level's task: the violated rows of C (others zero) and their d, as an ordinary kIneq-row level.
   Eigen::Matrix<double, kIneq, N> violated_a = Eigen::Matrix<double, kIneq, N>::Zero();
   Eigen::Matrix<double, kIneq, 1> violated_b = Eigen::Matrix<double, kIneq, 1>::Zero();
+  /// In the inequality-row level: the number of its task rows in use (the violated rows, packed first); -1 in every
+  /// other level (all M rows in use).
+  int row_task_rows = -1;
   /// Zero the rows of A Z that are constant on Z up to rounding (zero_negligible_task_rows): in the inequality-row
   /// level and once a row is locked; never without rows.
   bool clean_task_rows = false;
@@ -109,7 +114,11 @@ struct SolverState {
   Vec range_rhs = Vec::Zero();         ///< y = L^-1 (AZ)' resid (r), then y + V mu
   Vec held_multipliers = Vec::Zero();  ///< mu, multipliers of W in working-set order (w)
 
-  HouseholderQr<N, kIds> held_qr;            ///< QR of Y_W' (r x w), also of Y_L' (the rows a level locks)
+  HouseholderQr<N, kIds> held_qr;  ///< QR of Y_W' (r x w), also of Y_L' (the rows a level locks)
+  /// Leading entries of W whose columns held_qr has factored (all accepted) for the current Z: appending to W keeps
+  /// them, removing position c keeps [0, c), a new Z or a reordered W clears them (build_directions goes on from
+  /// there instead of factoring Y_W' from scratch every iteration).
+  int held_qr_cols = 0;
   HouseholderQr<N, kMaxTaskRows> task_qr;    ///< pivoted QR of B' (p x M) / (A Z)' (r x M)
   HouseholderQr<kMaxRows, N> ls_qr;          ///< QR of the rank-deficient least-squares stage (M x rank)
   HouseholderQr<kMaxTaskRows, N> row_ls_qr;  ///< the same for the inequality-row level (M = kIneq)
@@ -118,6 +127,7 @@ struct SolverState {
   Vec prev_x = Vec::Zero();                ///< previous solve's solution (N)
   std::array<std::int8_t, N> prev_side{};  ///< previous solve's working set (bound side), 0 = free
   bool warm_valid = false;
+  bool prev_rows_held = false;  ///< the previous answer held (or relaxed) some inequality row
 
   int iterations = 0;      ///< active-set iterations of this solve, all levels
   bool limit_hit = false;  ///< Settings::max_iterations reached
