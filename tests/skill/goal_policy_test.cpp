@@ -49,6 +49,13 @@ struct Policy : ::testing::Test {
     c.ee_position = Vec3(0.7, 0.0, 1.0);
     return c;
   }
+  /// ctx(t_now, 1) with the clock's schedule `schedule`, emptied (nominal rate 1).
+  GoalContext scheduled(double t_now, ClockSchedule& schedule) const {
+    schedule.reset(1.0);
+    GoalContext c = ctx(t_now, 1.0);
+    c.schedule = &schedule;
+    return c;
+  }
   static hal::TargetObservation obs(const Vec3& p, hal::TargetIntent intent = hal::TargetIntent::kDefault,
                                     double via_s = 0.0, hal::TargetRole role = hal::TargetRole::kObject) {
     hal::TargetObservation o{};
@@ -229,12 +236,10 @@ TEST_F(Policy, ALateAutomaticReachComesForwardToTheSpanEndMarginOrIsRefused) {
 TEST_F(Policy, ATimedPickAndPlaceKeepTheirLearnedPhasesDueAtThePersonsTimes) {
   SkillConfig cfg;
   ClockSchedule schedule;
-  schedule.reset(1.0);
   PlannedGoal g;
   GoalRefusal r = GoalRefusal::kNone;
   // The place at t = 2 s, wanted by 28 s: the demonstrated release (tau 24), due at 28 s.
-  GoalContext c = ctx(2.0, 1.0);
-  c.schedule = &schedule;
+  GoalContext c = scheduled(2.0, schedule);
   ASSERT_EQ(plan_goal(obs(task().place_position + Vec3(0.05, 0.0, 0.0), hal::TargetIntent::kDefault, 28.0,
                           hal::TargetRole::kPlace),
                       c, cfg, task(), task().place_position, mkmp(), placement(), g, &r),
@@ -272,11 +277,9 @@ TEST_F(Policy, ATimedReachPastTheSpanEndComesToItsMarginDueAtThePersonsTimeOrIsR
   SkillConfig reaching;
   reaching.grasp = false;
   ClockSchedule schedule;
-  schedule.reset(1.0);
   PlannedGoal g;
   GoalRefusal r = GoalRefusal::kNone;
-  GoalContext c = ctx(21.0, 1.0);
-  c.schedule = &schedule;
+  GoalContext c = scheduled(21.0, schedule);
   const Vec3 p(2.2, 0.6, 0.9);
   // Within the span at the nominal rate: the nominal mapping, no due point.
   ASSERT_EQ(plan_goal(obs(p, hal::TargetIntent::kReach, 23.0), c, reaching, task(), task().pick_position, mkmp(),
@@ -306,8 +309,7 @@ TEST_F(Policy, ATimedReachPastTheSpanEndComesToItsMarginDueAtThePersonsTimeOrIsR
             Status::kOutOfDomain);
   EXPECT_EQ(r, GoalRefusal::kViaOutsideSpan);
   // Past the margin already: nothing left to slow down to.
-  c = ctx(25.5, 1.0);
-  c.schedule = &schedule;
+  c = scheduled(25.5, schedule);
   EXPECT_EQ(plan_goal(obs(p, hal::TargetIntent::kReach, 30.0), c, reaching, task(), task().pick_position, mkmp(),
                       placement(), g, &r),
             Status::kOutOfDomain);
