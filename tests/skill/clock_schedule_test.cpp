@@ -105,8 +105,7 @@ TEST(ClockSchedule, TheGovernedClockArrivesAtTheDuePointAtThePersonsTime) {
   for (hal::TimeUs now = us(25.0); now <= us(33.0); now += 1000) {
     if (now == due) at_due = tau;
     s.retire(now, tau);
-    const double cap = s.empty() ? ReferenceClock::kNoHold : s.rate_cap(now, tau);
-    const ClockTick t = clock.update(still, still, 0.5, Vec3::Zero(), 1e-3, ReferenceClock::kNoHold, cap);
+    const ClockTick t = clock.update(still, still, 0.5, Vec3::Zero(), 1e-3, ReferenceClock::kNoHold, s.rate_cap(now, tau));
     if (now < us(31.0)) {
       EXPECT_TRUE(t.scheduled);
       EXPECT_FALSE(t.speed_limited) << "a scheduled clock is not a speed-capped one";

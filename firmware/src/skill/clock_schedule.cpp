@@ -67,12 +67,12 @@ double ClockSchedule::rate_cap(hal::TimeUs now, double tau_now) const noexcept {
 }
 
 double ClockSchedule::tau_at(hal::TimeUs now, double tau_now, hal::TimeUs t) const noexcept {
-  double tau = tau_now + nominal_ * seconds(t, now);  // no due point: the fixed rate's arithmetic
+  double tau = tau_now;
   hal::TimeUs t_from = now;
   double tau_from = tau_now;
   segments(now, tau_now, [&](hal::TimeUs t_end, double tau_end, double slope) noexcept {
-    if (slope < 0.0) {
-      if (t_from != now) tau = tau_from + nominal_ * seconds(t, t_from);
+    if (slope < 0.0) {  // past the last due point (or none: the fixed rate's arithmetic)
+      tau = tau_from + nominal_ * seconds(t, t_from);
       return true;
     }
     if (t <= t_end) {
@@ -104,7 +104,7 @@ hal::TimeUs ClockSchedule::time_at(hal::TimeUs now, double tau_now, double tau) 
   auto after = [](hal::TimeUs from, double s) noexcept {
     return from + static_cast<hal::TimeUs>(std::llround(std::max(s, 0.0) * 1e6));
   };
-  hal::TimeUs t = after(now, (tau - tau_now) / nominal_);
+  hal::TimeUs t = now;
   hal::TimeUs t_from = now;
   double tau_from = tau_now;
   segments(now, tau_now, [&](hal::TimeUs t_end, double tau_end, double slope) noexcept {

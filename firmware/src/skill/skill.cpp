@@ -230,8 +230,6 @@ void Skill::count(const SkillOutput& out) noexcept {
   c.clock_speed_limited_ticks += last_clock_.speed_limited ? 1 : 0;
   c.clock_lag_limited_ticks += last_clock_.lag_limited ? 1 : 0;
   c.clock_scheduled_ticks += last_clock_.scheduled ? 1 : 0;
-  c.route_windows_dropped = 0;
-  for (const RouteOverlaySlot& o : overlays_) c.route_windows_dropped += o.dropped();
 }
 
 Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
@@ -287,9 +285,9 @@ Status Skill::control(const SkillInput& in, SkillOutput& out) noexcept {
     if (span > 0.0) overlay(tau_ahead, ahead);
     const double to_hold = hold_tau_ < ReferenceClock::kNoHold ? hold_tau_ - tau_ : ReferenceClock::kNoHold;
     schedule_.retire(in.now, tau_);
-    const double scheduled = schedule_.empty() ? ReferenceClock::kNoHold : schedule_.rate_cap(in.now, tau_);
     if (!out.faults.reference_error) {
-      last_clock_ = clock_.update(ref_tau, ahead, span, ee_measured_, kControlPeriodS, to_hold, scheduled);
+      last_clock_ =
+          clock_.update(ref_tau, ahead, span, ee_measured_, kControlPeriodS, to_hold, schedule_.rate_cap(in.now, tau_));
     }
   } else {
     last_clock_ = ClockTick{};
@@ -396,6 +394,7 @@ void Skill::apply_target(const hal::TargetObservation& obs, const SkillInput& in
     ev.due = schedule_.time_at(in.now, tau_, plan.goal.t_via);
     // The window this goal had fades out from the anchor (the T-KMP is pinned there, not the overlay).
     overlays_[place ? 1 : 0].replace(ctx.tau_anchor, plan.routed ? &plan.route : nullptr, kRouteBlend);
+    counters_.route_windows_dropped = overlays_[0].dropped() + overlays_[1].dropped();  // replace() is where they drop
     // A reaching skill arrives and stays: the clock comes to rest at a reach's via time until the next goal
     // (reference_clock.hpp); a grasping skill passes a reach at rest and goes on with its task.
     hold_tau_ = (!config_.grasp && !place && !plan.pick) ? plan.goal.t_via : ReferenceClock::kNoHold;

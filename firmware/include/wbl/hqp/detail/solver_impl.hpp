@@ -1060,11 +1060,9 @@ Status Solver<N, Rows...>::solve(const ProblemType& p, ResultType& out) noexcept
   out.flags.warm_started = warm;
   // Along a trajectory (warm start) whose previous answer held rows, the box-only answer almost surely violates one
   // now: go straight to the row-aware pass (the same answer, without the screening).
-  const bool screen = p.row_count == 0 || !warm || !s.prev_rows_held;
-  int free_dim = screen ? run_pass(p, warm, 0, out.flags.box_repaired) : 0;
-  if (!screen) {
-    free_dim = run_pass(p, warm, p.row_count, out.flags.box_repaired);
-  } else if (p.row_count > 0) {
+  const bool screen = p.row_count > 0 && !(warm && s.prev_rows_held);
+  int free_dim = run_pass(p, warm, screen ? 0 : p.row_count, out.flags.box_repaired);
+  if (screen) {
     // The rows are the top priority: if the box-only hierarchy's answer meets every row, it lies in the rows'
     // optimal set (zero violation) and is optimal for every level over that smaller feasible set, so it is the
     // answer with the rows too. Only a violated row (or a box-only pass that ran out of iterations) pays for the
