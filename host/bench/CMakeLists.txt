@@ -1,11 +1,12 @@
-# Shared HQP problem sets (header-only, include/wbl/bench/): the seeded problem generator and the ALGLIB QP-BLEIC
-# two-level wrapper (the paper's solver), used by wbl_bench_hqp below and by tests/hqp. Defined before the benchmark
-# switch below, since the tests need them in builds without benchmarks.
+# Shared HQP problem sets (include/wbl/bench/): the seeded problem generator and the ALGLIB QP-BLEIC two-level
+# wrapper (the paper's solver, header-only), used by wbl_bench_hqp below and by tests/hqp. Defined before the
+# benchmark switch below, since the tests need them in builds without benchmarks. The generator's Eigen-heavy parts
+# (the Jacobian, the eigenvalue test) are compiled once here instead of in each of the four units that use it.
 if(TARGET wbl_fw_hqp)
-  add_library(wbl_hqp_problems INTERFACE)
+  add_library(wbl_hqp_problems STATIC src/hqp_problem_gen.cpp)
   add_library(wbl::hqp_problems ALIAS wbl_hqp_problems)
-  target_include_directories(wbl_hqp_problems INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(wbl_hqp_problems INTERFACE wbl::fw_hqp)
+  target_include_directories(wbl_hqp_problems PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(wbl_hqp_problems PUBLIC wbl::fw_hqp PRIVATE wbl::build_options)
   # ALGLIB (GPL, Debian libalglib-dev): benchmark and test code only, never linked into `wbl` or the firmware. The
   # cross presets (no arm64 ALGLIB) set WBL_TEST_ORACLES=OFF.
   if(WBL_TEST_ORACLES)

@@ -11,6 +11,7 @@
 
 #include "alloc_guard.hpp"
 #include "hqp_kkt.hpp"
+#include "small_solvers.hpp"
 #include "wbl/bench/hqp_problem_gen.hpp"
 #include "wbl/bench/hqp_row_problem_gen.hpp"
 #include "wbl/hqp/hqp.hpp"

@@ -9,6 +9,7 @@
 
 #include "alloc_guard.hpp"
 #include "hqp_kkt.hpp"
+#include "small_solvers.hpp"
 #include "wbl/bench/hqp_problem_gen.hpp"
 #include "wbl/hqp/hqp.hpp"
 
