@@ -235,6 +235,55 @@ TEST(HqpRows, WarmStartWithRowsGivesTheColdAnswer) {
   }
 }
 
+TEST(HqpRows, WarmStartsFromTheBoxOnlyAnswerOrThePreviousAnswerSatisfyRowAwareKktOnRandomProblemsOfEveryRowFamily) {
+  // Every problem is solved cold, warm from the box-only answer of the same problem (its x and working set: the
+  // screening pass then rejects it and the row-aware pass starts there), and warm from the previous problem's
+  // answer along the family's sequence. Every answer flagged optimal must pass the row-aware KKT oracle.
+  Settings cold_settings;
+  cold_settings.warm_start = false;
+  for (RowFamily rf : {RowFamily::kFeasibleActive, RowFamily::kInfeasible, RowFamily::kDegenerate}) {
+    for (Family f : {Family::kReachable, Family::kSaturated}) {
+      WholeBodyHqp cold, from_box_answer, along_sequence;
+      ASSERT_EQ(cold.configure(cold_settings), Status::kOk);
+      WholeBodyHqpResult r;
+      Generator g(0x77'0000ULL + 16u * static_cast<unsigned>(rf) + static_cast<unsigned>(f));
+      double worst = 0.0;
+      int not_optimal = 0;
+      const auto grade = [&](const WholeBodyHqpProblem& p, const char* start, int k) {
+        if (r.outcome != Outcome::kOptimal) {
+          ++not_optimal;
+          return;
+        }
+        const double kkt = check_kkt(p, r.x, true).worst();
+        worst = std::max(worst, kkt);
+        if (kkt > 1e-9) {
+          std::printf("%s/%s problem %d, %s: KKT %.2e (rows %d, %d iterations)\n", to_string(rf), to_string(f), k,
+                      start, kkt, p.row_count, r.iterations);
+        }
+      };
+      for (int k = 0; k < 3600; ++k) {
+        Sample smp = g.next(f);
+        add_rows(g, smp.p, rf);
+        WholeBodyHqpProblem box_only = smp.p;
+        box_only.row_count = 0;
+        ASSERT_EQ(cold.solve(smp.p, r), Status::kOk);
+        grade(smp.p, "cold", k);
+        from_box_answer.reset_warm_start();  // the box-only answer of a cold solve, as the screening pass gives it
+        ASSERT_EQ(from_box_answer.solve(box_only, r), Status::kOk);
+        ASSERT_EQ(from_box_answer.solve(smp.p, r), Status::kOk);
+        EXPECT_TRUE(r.flags.warm_started);
+        grade(smp.p, "warm from the box-only answer", k);
+        ASSERT_EQ(along_sequence.solve(smp.p, r), Status::kOk);
+        grade(smp.p, "warm from the previous answer", k);
+      }
+      // (An iteration-limited answer is flagged and need not be optimal: a warm start far from the answer can take
+      // more iterations than the cold start. Only an answer flagged optimal is graded.)
+      std::printf("%s/%s: worst KKT %.2e, not optimal %d\n", to_string(rf), to_string(f), worst, not_optimal);
+      EXPECT_LE(worst, 1e-9) << to_string(rf) << "/" << to_string(f);
+    }
+  }
+}
+
 TEST(HqpRows, IterationBoundWithRowsReturnsABoxFeasibleIterateFlagged) {
   Generator g(0x17e2);
   WholeBodyHqp s;
@@ -385,3 +434,4 @@ TEST(HqpRows, SolveWithRowsDoesNotAllocate) {
 }
 
 }  // namespace
+

@@ -68,7 +68,11 @@ inline void ratio_test_rows(State& s, double& alpha, int& block) noexcept {
     const double room = s.row_bound.coeff(i) - c.dot(s.x.transpose());  // < 0 for a violated row
     if (s.row_violated[to_index(i)]) {
       if (cs < -thr && -room < alpha * -cs) {
-        alpha = room / cs;  // > 0: room < 0 and cs < 0
+        // A violated row can already be met (room >= 0): a full step may end exactly on c_i x = d_i, or rounding
+        // puts it just inside. It blocks at once then, as an inactive row without room does: room / cs would be a
+        // negative step length, which moves x backwards and, through the box clamp of the free variables, off the
+        // rows and bounds that are held.
+        alpha = room < 0.0 ? room / cs : 0.0;  // room / cs > 0: room < 0 and cs < 0
         block = kN + i;
       }
     } else if (cs > thr && room < alpha * cs) {
