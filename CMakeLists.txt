@@ -19,6 +19,10 @@ option(WBL_VCAN_TESTS "Build the tests labelled vcan" ON)
 # Extra flags for the test suite's own sources (tests/), appended after the build type's: the ci preset compiles
 # gtest files and oracles at -O1 (a fraction of -O3's compile time) while everything under test keeps -O3.
 set(WBL_TEST_CXX_FLAGS "" CACHE STRING "Flags appended for the sources under tests/, e.g. -O1")
+# Unity build of each test executable (CMake UNITY_BUILD, batches of 8 files): the files of one executable share the
+# parse of gtest, Eigen and the firmware headers and their common instantiations, which halves the CPU time of
+# compiling the suite. On in the CI presets; the default (off) compiles every test file on its own.
+option(WBL_TEST_UNITY "Compile each test executable as a unity build" OFF)
 # Off: tests, benchmarks and oracles whose libraries are missing are left out with a message (cmake/WblOptionalDeps).
 option(WBL_REQUIRE_TEST_DEPS "Fail the configuration when a test or benchmark dependency is missing" OFF)
 

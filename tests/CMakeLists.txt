@@ -14,18 +14,31 @@ target_link_libraries(wbl_test_support PUBLIC wbl::firmware GTest::gtest PRIVATE
 include(GoogleTest)
 # wbl_test_sources_flags(<target>): WBL_TEST_CXX_FLAGS (e.g. -O1) on the target's own sources under tests/ only,
 # after the build type's flags (the last -O wins). Libraries under test (firmware, hal, sim, host) are separate
-# targets and keep the build type's flags; a test that compiles a library source into itself keeps it too.
+# targets and keep the build type's flags; a test that compiles a library source into itself keeps it too. A target
+# whose sources are all under tests/ takes the flags as a target option: CMake leaves a source with options of its
+# own out of a unity build (WBL_TEST_UNITY).
 function(wbl_test_sources_flags target)
   if(NOT WBL_TEST_CXX_FLAGS)
     return()
   endif()
   get_target_property(_srcs ${target} SOURCES)
+  set(_in_tests_srcs)
+  set(_all_in_tests TRUE)
   foreach(_s IN LISTS _srcs)
     cmake_path(ABSOLUTE_PATH _s BASE_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} NORMALIZE OUTPUT_VARIABLE _abs)
     cmake_path(IS_PREFIX WBL_TESTS_DIR "${_abs}" NORMALIZE _in_tests)
     if(_in_tests)
-      set_property(SOURCE ${_s} APPEND PROPERTY COMPILE_OPTIONS ${WBL_TEST_CXX_FLAGS})
+      list(APPEND _in_tests_srcs ${_s})
+    else()
+      set(_all_in_tests FALSE)
     endif()
+  endforeach()
+  if(_all_in_tests)
+    target_compile_options(${target} PRIVATE ${WBL_TEST_CXX_FLAGS})
+    return()
+  endif()
+  foreach(_s IN LISTS _in_tests_srcs)
+    set_property(SOURCE ${_s} APPEND PROPERTY COMPILE_OPTIONS ${WBL_TEST_CXX_FLAGS})
   endforeach()
 endfunction()
 set(WBL_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
@@ -43,6 +56,9 @@ function(wbl_add_gtest name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   wbl_test_sources_flags(${name})
+  if(WBL_TEST_UNITY)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON)
+  endif()
   target_link_libraries(${name} PRIVATE wbl::test_support GTest::gtest_main wbl::build_options ${ARG_LIBS})
   if(CMAKE_CROSSCOMPILING_EMULATOR)
     target_compile_definitions(${name} PRIVATE WBL_TEST_EMULATED=1)  # run under qemu: tests may shrink their sizes

@@ -20,11 +20,11 @@ using wbl::control::JointBoxInput;
 using wbl::control::joint_box;
 using wbl::control::rotation_log;
 
-constexpr std::uint64_t kSeed = 0x5EED'C7A1'0300ULL;
+constexpr std::uint64_t kPartsSeed = 0x5EED'C7A1'0300ULL;
 
 TEST(RotationLog, InvertsAngleAxisOverTheWholeRangeIncludingNearPi) {
-  std::printf("seed = 0x%llx\n", static_cast<unsigned long long>(kSeed));
-  std::mt19937_64 rng(kSeed);
+  std::printf("seed = 0x%llx\n", static_cast<unsigned long long>(kPartsSeed));
+  std::mt19937_64 rng(kPartsSeed);
   std::normal_distribution<double> n(0.0, 1.0);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   double max_err = 0.0;
@@ -127,7 +127,7 @@ TEST(JointBox, BaseJointHasNoPositionBound) {
 // ---- level-2 target ----------------------------------------------------------------------------------------------
 
 TEST(Level2Rate, IsTheLinearTargetNearTheGoalAndNeverFasterThanTheBrakingCurve) {
-  std::mt19937_64 rng(kSeed + 1);
+  std::mt19937_64 rng(kPartsSeed + 1);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   constexpr double dt = 1e-3;
   int linear = 0, braking = 0;

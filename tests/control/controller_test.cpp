@@ -29,7 +29,7 @@ using wbl::control::Mode;
 using wbl::test::KinematicPlant;
 namespace kin = wbl::kinematics;
 
-constexpr std::uint64_t kSeed = 0x5EED'C7A1'0200ULL;
+constexpr std::uint64_t kControllerSeed = 0x5EED'C7A1'0200ULL;
 constexpr double kDt = wbl::kControlPeriodS;
 
 using wbl::test::static_reference;
@@ -254,8 +254,8 @@ void check_limits(const ControllerConfig& c, const JointVec& dq_prev, const Cont
 }
 
 TEST(Controller, LimitsRespectedEveryTickInRandomClosedLoopRun) {
-  std::printf("seed = 0x%llx\n", static_cast<unsigned long long>(kSeed));
-  std::mt19937_64 rng(kSeed);
+  std::printf("seed = 0x%llx\n", static_cast<unsigned long long>(kControllerSeed));
+  std::mt19937_64 rng(kControllerSeed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   LimitStats s;
   int ticks = 0;

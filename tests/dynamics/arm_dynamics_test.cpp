@@ -28,7 +28,7 @@ using wbl::Status;
 namespace sim = wbl::sim;
 namespace panda = wbl::kinematics::panda;
 
-constexpr std::uint64_t kSeed = 0x5EED'A7D1'0017ULL;
+constexpr std::uint64_t kDynamicsSeed = 0x5EED'A7D1'0017ULL;
 constexpr double kDt = 1e-3;  // the simulator's step
 
 ArmVec ready() { return Eigen::Map<const ArmVec>(panda::kQReady.data()); }
@@ -121,7 +121,7 @@ void expect_bounded_first_order_drift(double gravity, const ArmVec& q0, const Ar
 }
 
 TEST(ArmDynamics, UnactuatedFrictionlessChainConservesEnergyWithoutGravity) {
-  const ArmVec dq0 = random_velocity(kSeed, 1.5);
+  const ArmVec dq0 = random_velocity(kDynamicsSeed, 1.5);
   expect_bounded_first_order_drift(0.0, ready(), dq0, 5.0, 4e-3);
 }
 
@@ -130,7 +130,7 @@ TEST(ArmDynamics, UnactuatedFrictionlessChainConservesEnergyUnderGravity) {
   // energy moves between kinetic and potential all the time.
   ArmVec q0;
   q0 << 0.0, 2.6, 0.0, -0.4, 0.0, 1.0, 0.0;
-  expect_bounded_first_order_drift(9.81, q0, random_velocity(kSeed + 1, 1.0), 5.0, 1.5e-2);
+  expect_bounded_first_order_drift(9.81, q0, random_velocity(kDynamicsSeed + 1, 1.0), 5.0, 1.5e-2);
 }
 
 TEST(ArmDynamics, HoldKeepsTheLatchedPoseWithPayloadAndStopsAMovingArm) {
@@ -197,7 +197,7 @@ TEST(ArmDynamics, HardStopsNeverAddEnergy) {
   c.position_limits = true;
   sim::ArmDynamics arm;
   ASSERT_EQ(arm.configure(c), Status::kOk);
-  ASSERT_EQ(arm.reset(ready(), random_velocity(kSeed + 2, 2.0)), Status::kOk);
+  ASSERT_EQ(arm.reset(ready(), random_velocity(kDynamicsSeed + 2, 2.0)), Status::kOk);
   const double e0 = arm.energy();
   int stops = 0;
   double max_rise = 0.0;

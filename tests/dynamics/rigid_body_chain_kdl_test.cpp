@@ -27,7 +27,7 @@ using wbl::Vec3;
 namespace sim = wbl::sim;
 namespace panda = wbl::kinematics::panda;
 
-constexpr std::uint64_t kSeed = 0x5EED'D1A0'0017ULL;
+constexpr std::uint64_t kKdlSeed = 0x5EED'D1A0'0017ULL;
 constexpr int kStates = 2000;
 const Vec3 kGravity(0.0, 0.0, -9.81);
 const Vec3 kPayloadOffset(0.02, -0.01, 0.12);  // off the axes on purpose (every inertia term matters)
@@ -84,8 +84,8 @@ struct KdlArm {
 };
 
 void compare_with_kdl(bool payload) {
-  std::printf("seed = 0x%llx, payload %s\n", static_cast<unsigned long long>(kSeed), payload ? "on" : "off");
-  std::mt19937_64 rng(kSeed + (payload ? 1 : 0));
+  std::printf("seed = 0x%llx, payload %s\n", static_cast<unsigned long long>(kKdlSeed), payload ? "on" : "off");
+  std::mt19937_64 rng(kKdlSeed + (payload ? 1 : 0));
   KdlArm kdl(payload);
   const sim::ChainModel model = plant_chain(payload);
   sim::ChainWorkspace ws;
@@ -131,7 +131,7 @@ TEST(RigidBodyChain, MassMatrixCoriolisGravityAndAbaMatchKdlWithTheHand) { compa
 TEST(RigidBodyChain, MassMatrixCoriolisGravityAndAbaMatchKdlWithHandAndPayload) { compare_with_kdl(true); }
 
 TEST(RigidBodyChain, InverseDynamicsMatchesKdlNewtonEulerAndInvertsTheAba) {
-  std::mt19937_64 rng(kSeed + 2);
+  std::mt19937_64 rng(kKdlSeed + 2);
   const KDL::Chain chain = wbl::test::make_kdl_panda_dynamics(kPayloadMass, kPayloadOffset);
   KDL::ChainIdSolver_RNE rne(chain, KDL::Vector(kGravity.x(), kGravity.y(), kGravity.z()));
   KDL::JntArray q(7), dq(7), ddq(7), tau(7);
@@ -158,7 +158,7 @@ TEST(RigidBodyChain, InverseDynamicsMatchesKdlNewtonEulerAndInvertsTheAba) {
 TEST(RigidBodyChain, MovingBaseMatchesKdlNewtonEulerOfTheMobileManipulator) {
   // The base's x, y, yaw as KDL joints with prescribed rates and accelerations: the arm torques of KDL's RNE for the
   // plant's ABA accelerations (under that base motion) must be the torques the ABA was given.
-  std::mt19937_64 rng(kSeed + 3);
+  std::mt19937_64 rng(kKdlSeed + 3);
   const wbl::kinematics::MountConfig mount{};
   const KDL::Chain chain =
       wbl::test::make_kdl_mobile_panda_dynamics(Vec3(mount.x, mount.y, mount.z), kPayloadMass, kPayloadOffset);
@@ -193,7 +193,7 @@ TEST(RigidBodyChain, MovingBaseMatchesKdlNewtonEulerOfTheMobileManipulator) {
 TEST(RigidBodyChain, GravityEqualsTheFirmwareGravityModelOfTheController) {
   // Same parameters on both sides: the controller's compensation (wbl/dynamics) is exact for the plant without
   // payload, and with the payload folded into the firmware's load it is exact again.
-  std::mt19937_64 rng(kSeed + 4);
+  std::mt19937_64 rng(kKdlSeed + 4);
   sim::Payload p;
   p.offset = kPayloadOffset;
   const sim::ChainModel bare = plant_chain(false);

@@ -11,7 +11,7 @@
 namespace {
 
 using namespace wbl::learning;
-constexpr std::uint64_t kSeed = 424242;
+constexpr std::uint64_t kGmmSeed = 424242;
 
 template <int D>
 using Vec = Eigen::Matrix<double, D, 1>;
@@ -32,8 +32,8 @@ std::vector<Vec<D>> sample_gaussian(std::mt19937_64& rng, const Vec<D>& mu, cons
 }
 
 TEST(Gmr, SingleGaussianGmrMeanIsTheLeastSquaresRegression) {
-  std::printf("seed %llu\n", static_cast<unsigned long long>(kSeed));
-  std::mt19937_64 rng(kSeed);
+  std::printf("seed %llu\n", static_cast<unsigned long long>(kGmmSeed));
+  std::mt19937_64 rng(kGmmSeed);
   Vec<3> mu(1.0, -2.0, 0.5);
   Eigen::Matrix3d a;
   a << 1.0, 0.0, 0.0, 0.6, 0.8, 0.0, -0.3, 0.2, 0.5;
@@ -69,7 +69,7 @@ TEST(Gmr, CovarianceFollowsTheLawOfTotalCovariance) {
   // Hand-made 3-component GMM on [x; y1; y2]. Oracle 1: mixture moments E[yy^T] - E[y]E[y]^T with directly
   // exponentiated weights and explicit inverses (dynamic Eigen). Oracle 2: Monte Carlo from the conditional mixture.
   Gmm<3> g;
-  std::mt19937_64 rng(kSeed + 1);
+  std::mt19937_64 rng(kGmmSeed + 1);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int k = 0; k < 3; ++k) {
     g.weights.push_back(0.2 + 0.3 * k);
@@ -161,7 +161,7 @@ std::vector<Vec<3>> segmented_data(std::mt19937_64& rng) {
 }
 
 TEST(Gmm, EmPenalisedLogLikelihoodNeverDecreases) {
-  std::mt19937_64 rng(kSeed + 2);
+  std::mt19937_64 rng(kGmmSeed + 2);
   const auto data = segmented_data(rng);
   for (int k : {1, 3, 6}) {
     EmOptions<3> opt;
@@ -179,7 +179,7 @@ TEST(Gmm, EmPenalisedLogLikelihoodNeverDecreases) {
 }
 
 TEST(Gmm, TimeBasedInitialisationSplitsTheTimeRangeIntoEqualBins) {
-  std::mt19937_64 rng(kSeed + 3);
+  std::mt19937_64 rng(kGmmSeed + 3);
   const auto data = segmented_data(rng);
   const Gmm<3> g = init_time_based<3>(data, 3, Vec<3>::Constant(1e-6));
   ASSERT_EQ(g.size(), 3);
@@ -190,7 +190,7 @@ TEST(Gmm, TimeBasedInitialisationSplitsTheTimeRangeIntoEqualBins) {
 }
 
 TEST(Gmm, EmRecoversAWellSeparatedMixture) {
-  std::mt19937_64 rng(kSeed + 4);
+  std::mt19937_64 rng(kGmmSeed + 4);
   auto a = sample_gaussian<2>(rng, Vec<2>(0.0, 0.0), Eigen::Matrix2d::Identity() * 0.01, 3000);
   const auto b = sample_gaussian<2>(rng, Vec<2>(5.0, 2.0), Eigen::Matrix2d::Identity() * 0.04, 1000);
   a.insert(a.end(), b.begin(), b.end());

@@ -19,10 +19,10 @@ using wbl::model::ModelProblem;
 using wbl::model::parse_model;
 namespace f = wbl::model::format;
 
-constexpr std::uint64_t kSeed = 20260212;
+constexpr std::uint64_t kModelFileSeed = 20260212;
 
 std::vector<std::uint8_t> valid_bytes() {
-  static const std::vector<std::uint8_t> bytes = wbl::learning::encode_model(*wbl::test::random_model(kSeed));
+  static const std::vector<std::uint8_t> bytes = wbl::learning::encode_model(*wbl::test::random_model(kModelFileSeed));
   return bytes;
 }
 
@@ -69,7 +69,7 @@ TEST(ModelFile, LayoutIsLittleEndianAsSpecified) {
   EXPECT_EQ(b[f::kOffTkmpCount], 100);
   EXPECT_EQ(b[f::kOffMkmpCount], 50);
   // First T-KMP input (a little-endian binary64) and the trailing CRC.
-  const auto m = wbl::test::random_model(kSeed);
+  const auto m = wbl::test::random_model(kModelFileSeed);
   double s0;
   std::uint64_t u = 0;
   for (int i = 7; i >= 0; --i) u = (u << 8) | b[f::kHeaderSize + static_cast<std::size_t>(i)];
@@ -79,7 +79,7 @@ TEST(ModelFile, LayoutIsLittleEndianAsSpecified) {
 }
 
 TEST(ModelFile, RoundTripIsBitExact) {
-  const auto m = wbl::test::random_model(kSeed);
+  const auto m = wbl::test::random_model(kModelFileSeed);
   const auto bytes = wbl::learning::encode_model(*m);
   auto out = std::make_unique<wbl::model::ModelImage>();
   ModelError err;
@@ -278,7 +278,7 @@ TEST(ModelFile, BadValuesWithValidCrcNameTheProblem) {
   }
   {  // pick after place
     auto b = valid_bytes();
-    const auto m = wbl::test::random_model(kSeed);
+    const auto m = wbl::test::random_model(kModelFileSeed);
     wbl::test::put_f64(b, f::kOffTask + 8, m->task.t_pick - 1.0);
     wbl::test::fix_crc(b);
     const ParseResult r = parse(b);
@@ -420,7 +420,7 @@ const AbsurdCase kAbsurd[] = {
 
 TEST(ModelFile, FiniteButAbsurdContentWithAValidCrcIsRefusedNamingTheField) {
   for (const AbsurdCase& c : kAbsurd) {
-    auto m = wbl::test::random_model(kSeed);
+    auto m = wbl::test::random_model(kModelFileSeed);
     c.edit(*m);
     const ParseResult r = parse(wbl::learning::encode_model(*m));
     EXPECT_EQ(r.status, Status::kInvalidArgument) << c.what;
@@ -436,7 +436,7 @@ TEST(ModelFile, FiniteButAbsurdContentWithAValidCrcIsRefusedNamingTheField) {
 
 TEST(ModelFile, RelativeKernelLengthBoundsFollowTheInputs) {
   // T-KMP: spacing ~0.25 s over a ~25 s span; M-KMP: ~0.07 m neighbours over ~3.5 m. The refusal names the bound.
-  auto m = wbl::test::random_model(kSeed);
+  auto m = wbl::test::random_model(kModelFileSeed);
   const double span = m->tkmp.points[99].s(0) - m->tkmp.points[0].s(0);
   m->tkmp_hyper.length_scale = 0.01;
   ParseResult r = parse(wbl::learning::encode_model(*m));
@@ -457,7 +457,7 @@ TEST(ModelFile, RelativeKernelLengthBoundsFollowTheInputs) {
 
 TEST(ModelFile, PlausibilityBoundsAreInclusiveAndTheNextValueIsRefused) {
   // At the bound: accepted; just beyond: refused. So the checks are exactly the documented ranges.
-  auto m = wbl::test::random_model(kSeed);
+  auto m = wbl::test::random_model(kModelFileSeed);
   m->task.contact_velocity = Vec3(0.0, pl::kMaxEeSpeed, 0.0);
   m->task.arm_mount_x = -pl::kMaxArmMountX;
   m->task.gmm_components = pl::kMaxGmmComponents;

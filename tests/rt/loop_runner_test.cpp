@@ -13,7 +13,7 @@
 namespace {
 
 using namespace wbl::rt;
-constexpr Nanos kT = 1'000'000;
+constexpr Nanos kLoopPeriod = 1'000'000;
 
 /// A body whose execution time per tick is scripted; it records what the runner told it.
 class ScriptedBody final : public TickBody {
@@ -40,14 +40,14 @@ class ScriptedBody final : public TickBody {
 
 void configure(LoopRunner& r, std::int64_t max_ticks, std::uint32_t watchdog = 5) {
   LoopConfig c;
-  c.schedule.period = kT;
+  c.schedule.period = kLoopPeriod;
   c.schedule.watchdog_overruns = watchdog;
   c.max_ticks = max_ticks;
   EXPECT_EQ(r.configure(c), wbl::Status::kOk);
 }
 
 TEST(LoopRunner, OnTimeLoopRunsEveryPeriodAndReportsExactHistograms) {
-  FakeClock clock(1'000 * kT);
+  FakeClock clock(1'000 * kLoopPeriod);
   clock.set_wake_latency(20'000);  // 20 us
   ScriptedBody body(clock, [](std::int64_t k) { return 100'000 + (k % 10) * 10'000; });  // 100..190 us
   LoopRunner runner;
@@ -60,7 +60,7 @@ TEST(LoopRunner, OnTimeLoopRunsEveryPeriodAndReportsExactHistograms) {
   ASSERT_EQ(body.infos.size(), 1000u);
   for (std::size_t k = 0; k < body.infos.size(); ++k) {
     EXPECT_EQ(body.infos[k].slot, static_cast<std::int64_t>(k));
-    EXPECT_EQ(body.infos[k].release, 1'001 * kT + static_cast<Nanos>(k) * kT);  // first release = start + T
+    EXPECT_EQ(body.infos[k].release, 1'001 * kLoopPeriod + static_cast<Nanos>(k) * kLoopPeriod);  // first release = start + T
     EXPECT_EQ(body.infos[k].wake, body.infos[k].release + 20'000);
   }
   EXPECT_EQ(s.latency.min(), 20'000);
@@ -69,13 +69,13 @@ TEST(LoopRunner, OnTimeLoopRunsEveryPeriodAndReportsExactHistograms) {
   EXPECT_EQ(s.execution.max(), 190'000);
   EXPECT_DOUBLE_EQ(s.execution.mean(), 145'000.0);
   EXPECT_EQ(s.execution.quantile(0.999), 190'000);
-  EXPECT_EQ(s.wall_time, 999 * kT + 20'000 + 190'000);
+  EXPECT_EQ(s.wall_time, 999 * kLoopPeriod + 20'000 + 190'000);
 }
 
 TEST(LoopRunner, OverrunSkipsMissedPeriodsAndTellsTheNextTick) {
   FakeClock clock;
   // Tick 3 takes 2.5 periods: it overruns, slots 4 and 5 are skipped, tick 4 runs in slot 6 on time.
-  ScriptedBody body(clock, [](std::int64_t k) { return k == 3 ? 5 * kT / 2 : kT / 4; });
+  ScriptedBody body(clock, [](std::int64_t k) { return k == 3 ? 5 * kLoopPeriod / 2 : kLoopPeriod / 4; });
   LoopRunner runner;
   configure(runner, 10);
   runner.run(clock, clock, body);
@@ -89,7 +89,7 @@ TEST(LoopRunner, OverrunSkipsMissedPeriodsAndTellsTheNextTick) {
   EXPECT_EQ(body.infos[5].slot, 7);
   EXPECT_EQ(body.infos[5].missed_before, 0u);
   // Never burst: consecutive ticks start at least one period apart.
-  for (std::size_t k = 1; k < body.infos.size(); ++k) EXPECT_GE(body.infos[k].wake - body.infos[k - 1].wake, kT);
+  for (std::size_t k = 1; k < body.infos.size(); ++k) EXPECT_GE(body.infos[k].wake - body.infos[k - 1].wake, kLoopPeriod);
 }
 
 TEST(LoopRunner, LateWakeUpsAreLatencyNotExecution) {
@@ -118,7 +118,7 @@ TEST(LoopRunner, LateWakeUpsAreLatencyNotExecution) {
 
 TEST(LoopRunner, WatchdogStopsTheLoopAfterKConsecutiveOverrunsAndCallsTheSafeState) {
   FakeClock clock;
-  ScriptedBody body(clock, [](std::int64_t k) { return k >= 20 ? kT + kT / 10 : kT / 2; });
+  ScriptedBody body(clock, [](std::int64_t k) { return k >= 20 ? kLoopPeriod + kLoopPeriod / 10 : kLoopPeriod / 2; });
   LoopRunner runner;
   configure(runner, 0, 5);
   EXPECT_EQ(runner.run(clock, clock, body), RunExit::kWatchdog);
@@ -131,7 +131,7 @@ TEST(LoopRunner, WatchdogStopsTheLoopAfterKConsecutiveOverrunsAndCallsTheSafeSta
 
 TEST(LoopRunner, IsolatedOverrunsDoNotTripTheWatchdog) {
   FakeClock clock;
-  ScriptedBody body(clock, [](std::int64_t k) { return k % 3 == 0 ? 3 * kT : kT / 2; });
+  ScriptedBody body(clock, [](std::int64_t k) { return k % 3 == 0 ? 3 * kLoopPeriod : kLoopPeriod / 2; });
   LoopRunner runner;
   configure(runner, 300, 2);
   EXPECT_EQ(runner.run(clock, clock, body), RunExit::kMaxTicks);
@@ -181,7 +181,7 @@ TEST(LoopRunner, RunLoopDoesNotAllocate) {
     FakeClock& c;
     explicit Busy(FakeClock& cc) : c(cc) {}
     TickAction tick(const TickInfo& i) noexcept override {
-      c.advance(i.index % 100 == 0 ? 2 * kT : kT / 3);
+      c.advance(i.index % 100 == 0 ? 2 * kLoopPeriod : kLoopPeriod / 3);
       return TickAction::kContinue;
     }
   } body(clock);
@@ -197,7 +197,7 @@ TEST(LoopRunner, RunLoopDoesNotAllocate) {
 
 TEST(LoopRunner, ReportNamesTheExitAndTheQuantiles) {
   FakeClock clock;
-  ScriptedBody body(clock, [](std::int64_t k) { return k == 2 ? 2 * kT : 10'000; });
+  ScriptedBody body(clock, [](std::int64_t k) { return k == 2 ? 2 * kLoopPeriod : 10'000; });
   LoopRunner runner;
   configure(runner, 10);
   const RunExit e = runner.run(clock, clock, body);

@@ -20,7 +20,7 @@ namespace kin = wbl::kinematics;
 namespace panda = wbl::kinematics::panda;
 namespace world = wbl::world;
 
-constexpr std::uint64_t kSeed = 0x5EED'0B57'0200ULL;
+constexpr std::uint64_t kArmReachSeed = 0x5EED'0B57'0200ULL;
 
 ArmVec random_arm(std::mt19937_64& rng) {
   ArmVec q;
@@ -42,7 +42,7 @@ TEST(ArmReach, WristBoundIsTheLargestShoulderToWristDistanceOfTheJointRange) {
   EXPECT_EQ(world::kShoulderHeight, 0.333);
   EXPECT_EQ(world::kWristOffset, 0.088);
   EXPECT_NEAR(world::kHandLength, 0.2104, 1e-15);
-  std::mt19937_64 rng(kSeed);
+  std::mt19937_64 rng(kArmReachSeed);
   // Depends on q4 only: dense q4 sweep with random other joints; maximum at the elbow-flip angle.
   double best = 0.0, best_q4 = 0.0;
   for (int k = 0; k <= 30000; ++k) {
@@ -80,7 +80,7 @@ TEST(ArmReach, WristBoundIsTheLargestShoulderToWristDistanceOfTheJointRange) {
 // bearing is link7's in R, and the wrist distance is at most the configuration's real |S - C| (the real C is some
 // point of the circle around link7, the formula takes the nearest).
 TEST(ArmReach, GeometryMatchesTheForwardKinematics) {
-  std::mt19937_64 rng(kSeed + 1);
+  std::mt19937_64 rng(kArmReachSeed + 1);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const kin::MountConfig mount{};
   kin::Pose ready;

@@ -34,7 +34,7 @@ using test::random_map;
 using test::random_preference;
 using test::random_target;
 
-constexpr std::uint64_t kSeed = 0x5EED'0B57'0100ULL;
+constexpr std::uint64_t kPlacementSeed = 0x5EED'0B57'0100ULL;
 #if defined(WBL_TEST_EMULATED) || defined(__SANITIZE_ADDRESS__)  // qemu, sanitizers: fewer brute-force scenes
 constexpr int kOracleScenes = 12;
 constexpr int kRefusedTargets = 5;
@@ -166,8 +166,8 @@ TEST(BasePlacementPlace, PaperLabTargets) {
 }
 
 TEST(BasePlacementPlace, IsTheNearestFeasiblePoseOfABruteForceGridSearch) {
-  std::printf("seed = 0x%llx\n", static_cast<unsigned long long>(kSeed));
-  std::mt19937_64 rng(kSeed);
+  std::printf("seed = 0x%llx\n", static_cast<unsigned long long>(kPlacementSeed));
+  std::mt19937_64 rng(kPlacementSeed);
   BasePlacement& p = configured();
   const BasePlacementConfig& c = p.config();
   constexpr int kCases = kOracleScenes;
@@ -213,7 +213,7 @@ TEST(BasePlacementPlace, IsTheNearestFeasiblePoseOfABruteForceGridSearch) {
 // Random (pose, target) pairs inside the default shell: targets drawn in the shell's own coordinates around random
 // base poses, kept when feasible() accepts them (empty map), plus the answers of place() on random scenes.
 TEST(BasePlacementReach, EveryAcceptedPairIsReachedByIkAtTheFixedHandOrientation) {
-  std::mt19937_64 rng(kSeed + 1);
+  std::mt19937_64 rng(kPlacementSeed + 1);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   BasePlacement& p = configured();
   const BasePlacementConfig& c = p.config();
@@ -264,7 +264,7 @@ TEST(BasePlacementReach, EveryAcceptedPairIsReachedByIkAtTheFixedHandOrientation
 // The IK oracle is able: just outside the accepted shell (wrist distance 0.70-0.715 m, below the 0.7194 m bound)
 // it still reaches most targets in front, so its failures below mean something.
 TEST(BasePlacementReach, IkOracleReachesTargetsJustInsideTheKinematicBound) {
-  std::mt19937_64 rng(kSeed + 2);
+  std::mt19937_64 rng(kPlacementSeed + 2);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const BasePlacementConfig c{};
   int reached = 0;
@@ -286,7 +286,7 @@ TEST(BasePlacementReach, IkOracleReachesTargetsJustInsideTheKinematicBound) {
 // no minimum, no depth limit; the cone and the horizontal minimum are kept as rules), a refused target is reached
 // by the IK from none of the clear grid poses nearest to reaching it, and every clear grid pose is beyond the bound.
 TEST(BasePlacementReach, RefusedTargetsAreReachedFromNoClearPose) {
-  std::mt19937_64 rng(kSeed + 3);
+  std::mt19937_64 rng(kPlacementSeed + 3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   BasePlacementConfig outer{};
   outer.reach.wrist_max = world::kWristReachBound;
@@ -350,7 +350,7 @@ TEST(BasePlacementReach, RefusedTargetsAreReachedFromNoClearPose) {
 }
 
 TEST(BasePlacementPlace, DoesNotAllocate) {
-  std::mt19937_64 rng(kSeed + 4);
+  std::mt19937_64 rng(kPlacementSeed + 4);
   BasePlacement& p = configured();
   std::vector<std::pair<ObstacleMap, std::pair<BaseVec, Vec3>>> cases;
   for (int k = 0; k < 50; ++k) {

@@ -19,7 +19,7 @@ using wbl::Vec3;
 namespace kmp = wbl::kmp;
 namespace world = wbl::world;
 
-constexpr std::uint64_t kSeed = 0x5EED'0B57'0300ULL;
+constexpr std::uint64_t kNoveltySeed = 0x5EED'0B57'0300ULL;
 
 // A synthetic M-KMP: EE positions along a demonstrated approach to a table, base 0.8 m behind the EE.
 struct Synthetic {
@@ -65,9 +65,9 @@ double oracle_novelty(const Synthetic& s, const Vec3& q) {
 }
 
 TEST(DemonstrationNovelty, MatchesDenseEquationFourAndSpansZeroToOne) {
-  std::printf("seed = 0x%llx\n", static_cast<unsigned long long>(kSeed));
+  std::printf("seed = 0x%llx\n", static_cast<unsigned long long>(kNoveltySeed));
   const Synthetic s = make_synthetic(40, 1e-4);
-  std::mt19937_64 rng(kSeed);
+  std::mt19937_64 rng(kNoveltySeed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   double max_err = 0.0, lo = 1.0, hi = 0.0;
   for (int k = 0; k < 300; ++k) {

@@ -22,7 +22,7 @@ using wbl::world::ObstacleKind;
 using wbl::world::Vec2;
 namespace world = wbl::world;
 
-constexpr std::uint64_t kSeed = 0x5EED'0B57'0001ULL;
+constexpr std::uint64_t kDistanceSeed = 0x5EED'0B57'0001ULL;
 #if defined(WBL_TEST_EMULATED) || defined(__SANITIZE_ADDRESS__)  // qemu, sanitizers: fewer oracle cases
 constexpr int kOracleCases = 200;
 constexpr int kGradientCases = 4000;
@@ -107,8 +107,8 @@ double footprint_depth(const Footprint& f, const BaseVec& pose, const Vec2& q) {
 }
 
 TEST(FootprintDistance, MatchesTheSupportFunctionOracleApartAndPenetrating) {
-  std::printf("seed = 0x%llx\n", static_cast<unsigned long long>(kSeed));
-  std::mt19937_64 rng(kSeed);
+  std::printf("seed = 0x%llx\n", static_cast<unsigned long long>(kDistanceSeed));
+  std::mt19937_64 rng(kDistanceSeed);
   std::uniform_real_distribution<double> side(0.2, 1.2);
   double max_err = 0.0, max_normal_err = 0.0, max_witness_err = 0.0;
   int apart = 0, overlapping = 0;
@@ -169,7 +169,7 @@ BaseVec moved(const BaseVec& pose, int j, double x) {
 }
 
 TEST(FootprintDistance, GradientMatchesFiniteDifferencesAndATiedPairAtKinks) {
-  std::mt19937_64 rng(kSeed + 1);
+  std::mt19937_64 rng(kDistanceSeed + 1);
   std::uniform_real_distribution<double> side(0.2, 1.2);
   double max_err = 0.0;
   int smooth = 0, kinks_apart = 0, kinks_overlapping = 0;
@@ -216,7 +216,7 @@ TEST(FootprintDistance, GradientMatchesFiniteDifferencesAndATiedPairAtKinks) {
 }
 
 TEST(FootprintVertexDistances, MinimumIsTheFootprintDistanceAndEachPairHasItsOwnGradient) {
-  std::mt19937_64 rng(kSeed + 3);
+  std::mt19937_64 rng(kDistanceSeed + 3);
   std::uniform_real_distribution<double> side(0.2, 1.2);
   double max_err = 0.0;
   int apart = 0;
@@ -286,7 +286,7 @@ double point_oracle(const Vec3& p, const Obstacle& o, Vec3& normal) {
 }
 
 TEST(PointDistance, MatchesTheFiveFaceOracleAndItsGradient) {
-  std::mt19937_64 rng(kSeed + 2);
+  std::mt19937_64 rng(kDistanceSeed + 2);
   std::uniform_real_distribution<double> u(-2.0, 2.0), z(0.0, 1.5);
   double max_err = 0.0, max_grad = 0.0;
   int inside = 0, kinks = 0;
