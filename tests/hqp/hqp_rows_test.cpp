@@ -236,6 +236,15 @@ TEST(HqpRows, WarmStartWithRowsGivesTheColdAnswer) {
   }
 }
 
+// Problems per family of the warm-start test. Natively 3600: the negative-step defect it guards against first shows
+// at degenerate/saturated problem 3576. Under qemu and the sanitizers (20-50x slower) 400, which keeps those tiers'
+// run of it to a few seconds; the native tier runs the full set on every CI run.
+#if defined(WBL_TEST_EMULATED) || defined(__SANITIZE_ADDRESS__)
+constexpr int kWarmStartProblems = 400;
+#else
+constexpr int kWarmStartProblems = 3600;
+#endif
+
 TEST(HqpRows, WarmStartsFromTheBoxOnlyAnswerOrThePreviousAnswerSatisfyRowAwareKktOnRandomProblemsOfEveryRowFamily) {
   // Every problem is solved cold, warm from the box-only answer of the same problem (its x and working set: the
   // screening pass then rejects it and the row-aware pass starts there), and warm from the previous problem's
@@ -262,7 +271,7 @@ TEST(HqpRows, WarmStartsFromTheBoxOnlyAnswerOrThePreviousAnswerSatisfyRowAwareKk
                       start, kkt, p.row_count, r.iterations);
         }
       };
-      for (int k = 0; k < 3600; ++k) {
+      for (int k = 0; k < kWarmStartProblems; ++k) {
         Sample smp = g.next(f);
         add_rows(g, smp.p, rf);
         WholeBodyHqpProblem box_only = smp.p;
