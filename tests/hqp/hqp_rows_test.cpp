@@ -12,6 +12,7 @@
 #include "alloc_guard.hpp"
 #include "hqp_kkt.hpp"
 #include "small_solvers.hpp"
+#include "slow_target.hpp"
 #include "wbl/bench/hqp_problem_gen.hpp"
 #include "wbl/bench/hqp_row_problem_gen.hpp"
 #include "wbl/hqp/hqp.hpp"
@@ -237,13 +238,8 @@ TEST(HqpRows, WarmStartWithRowsGivesTheColdAnswer) {
 }
 
 // Problems per family of the warm-start test. Natively 3600: the negative-step defect it guards against first shows
-// at degenerate/saturated problem 3576. Under qemu and the sanitizers (20-50x slower) 400, which keeps those tiers'
-// run of it to a few seconds; the native tier runs the full set on every CI run.
-#if defined(WBL_TEST_EMULATED) || defined(__SANITIZE_ADDRESS__)
-constexpr int kWarmStartProblems = 400;
-#else
-constexpr int kWarmStartProblems = 3600;
-#endif
+// at degenerate/saturated problem 3576. On a slow target (qemu, sanitizers) 400.
+constexpr int kWarmStartProblems = wbl::test::kSlowTarget ? 400 : 3600;
 
 TEST(HqpRows, WarmStartsFromTheBoxOnlyAnswerOrThePreviousAnswerSatisfyRowAwareKktOnRandomProblemsOfEveryRowFamily) {
   // Every problem is solved cold, warm from the box-only answer of the same problem (its x and working set: the
@@ -444,4 +440,3 @@ TEST(HqpRows, SolveWithRowsDoesNotAllocate) {
 }
 
 }  // namespace
-

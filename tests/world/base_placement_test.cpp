@@ -13,6 +13,7 @@
 #include "ik_oracle.hpp"
 #include "placement_oracle.hpp"
 #include "random_scenes.hpp"
+#include "slow_target.hpp"
 #include "wbl/world/base_placement.hpp"
 
 namespace {
@@ -35,13 +36,8 @@ using test::random_preference;
 using test::random_target;
 
 constexpr std::uint64_t kPlacementSeed = 0x5EED'0B57'0100ULL;
-#if defined(WBL_TEST_EMULATED) || defined(__SANITIZE_ADDRESS__)  // qemu, sanitizers: fewer brute-force scenes
-constexpr int kOracleScenes = 12;
-constexpr int kRefusedTargets = 5;
-#else
-constexpr int kOracleScenes = 40;
-constexpr int kRefusedTargets = 15;
-#endif
+constexpr int kOracleScenes = wbl::test::kSlowTarget ? 12 : 40;  // qemu, sanitizers: fewer brute-force scenes
+constexpr int kRefusedTargets = wbl::test::kSlowTarget ? 5 : 15;
 
 // Objects are large (the planar workspace): static storage, as on the target.
 BasePlacement g_placement;

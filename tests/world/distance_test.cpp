@@ -10,6 +10,7 @@
 #include <random>
 
 #include "alloc_guard.hpp"
+#include "slow_target.hpp"
 #include "wbl/world/distance.hpp"
 
 namespace {
@@ -23,13 +24,8 @@ using wbl::world::Vec2;
 namespace world = wbl::world;
 
 constexpr std::uint64_t kDistanceSeed = 0x5EED'0B57'0001ULL;
-#if defined(WBL_TEST_EMULATED) || defined(__SANITIZE_ADDRESS__)  // qemu, sanitizers: fewer oracle cases
-constexpr int kOracleCases = 200;
-constexpr int kGradientCases = 4000;
-#else
-constexpr int kOracleCases = 1000;
-constexpr int kGradientCases = 20000;
-#endif
+constexpr int kOracleCases = wbl::test::kSlowTarget ? 200 : 1000;  // qemu, sanitizers: fewer oracle cases
+constexpr int kGradientCases = wbl::test::kSlowTarget ? 4000 : 20000;
 
 struct Corners {
   std::array<Vec2, 4> robot;
